@@ -97,7 +97,57 @@ def paper_figures(save: Saver, scenario, pset, trajectories: dict, model: str) -
     detail = scenario.outputs.detail_speed
     if detail is not None and detail in trajectories:
         files += _detail_figures(save, trajectories[detail], detail, title, plt)
+    if getattr(scenario, "traction", None) is not None:
+        files.append(_adhesion_figure(save, scenario, pset, trajectories, title, plt))
     return files
+
+
+def _adhesion_figure(save, scenario, pset, trajectories, title, plt) -> Path:
+    """``adhesion.png``: the adhesion coefficient Tx/N each wheel uses over time, one axes per
+    speed, against the friction coefficient (a run with a ``traction:`` block)."""
+    speeds = sorted(trajectories)
+    nq = len(WHEEL_QUANTITIES)
+    k = [q for q, _ in WHEEL_QUANTITIES].index("Tx/N")
+    mu = pset.wheel_rail.friction_coefficient
+    torques = scenario.traction.torque
+    fig, axes = plt.subplots(
+        len(speeds), 1, figsize=(8, 1.9 * len(speeds) + 1.0), sharex=True, squeeze=False
+    )
+    for ax, v in zip(axes[:, 0], speeds):
+        traj, wheels = trajectories[v]
+        for w, (i, side) in enumerate(WHEELS):
+            if wheels.shape[0] == traj.t.size:
+                ax.plot(
+                    traj.t,
+                    wheels[:, w * nq + k],
+                    color=SIDE_COLOUR[side],
+                    ls=WHEELSET_STYLE[i],
+                    lw=0.9,
+                    label=f"wheelset {i}, {side} wheel ({torques[i - 1]:g} N m)",
+                )
+        for sign in (1.0, -1.0):
+            ax.axhline(sign * mu, color="tab:red", lw=0.6, ls="--")
+        if traj.status != "ok":
+            ax.text(
+                0.99,
+                0.05,
+                traj.status,
+                transform=ax.transAxes,
+                ha="right",
+                fontsize=8,
+                color="tab:red",
+            )
+        ax.set_ylabel(f"Tx/N [-]\n{v:g} km/h")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=2)
+    axes[-1, 0].set_xlabel("t [s]")
+    axes[0, 0].set_title(
+        f"Adhesion used by each wheel, Tx/N: {title}\n"
+        f"legend: each wheelset's torque [N m] (times the table's factor); dashed: friction coefficient {mu:g}",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    return emit(save, "adhesion.png", fig)
 
 
 def _detail_figures(save, run, speed_kmh, title, plt):

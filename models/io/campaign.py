@@ -806,6 +806,14 @@ def load_campaign(path: str | Path) -> Campaign:
     base = load_scenario(base_path)
     pset = base.load_parameters()
     compute = _load_compute(data["compute"], file)
+    if base.traction is not None and compute.name != "time run":
+        raise InputError(
+            file,
+            "compute",
+            f"{compute.name!r} works about pure rolling at the prescribed spin, and the base "
+            f"scenario {data['base scenario']!r} has a traction: block; use 'time run' or a base "
+            "scenario without the block",
+        )
     design = _load_design(data.get("design"), file)
     vary = data["vary"]
     if not isinstance(vary, dict):

@@ -15,6 +15,7 @@ __all__ = [
     "STATUS_SOLVER",
     "STATUS_CONTACT",
     "STATUS_NONFINITE",
+    "STATUS_ADHESION",
     "STATUS_ERROR",
     "versions",
 ]
@@ -24,6 +25,7 @@ STATUS_FLANGE = "flange_contact"  # a wheelset passed the flange clearance: run 
 STATUS_SOLVER = "solver_failed"  # the time integrator gave up
 STATUS_CONTACT = "contact_failed"  # the contact solver found no contact (off the tread)
 STATUS_NONFINITE = "non_finite_state"  # NaN or infinite state
+STATUS_ADHESION = "adhesion_limit"  # a traction torque exceeded the adhesion limit: run stopped
 STATUS_ERROR = "error"  # an unexpected error; the message names it
 
 

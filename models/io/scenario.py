@@ -31,6 +31,7 @@ from bogiesim.models.io.parameters import ParameterSet, load_parameter_set
 from bogiesim.models.io.ranges import MAX_SPEED_KMH
 from bogiesim.models.io.tables import csv_name
 from bogiesim.models.io.track_options import TrackOptions
+from bogiesim.models.io.traction_options import TractionOptions
 from bogiesim.models.io.wheel_rail_options import WheelRailOptions
 
 __all__ = [
@@ -180,6 +181,12 @@ class Scenario:
         "track",
         doc="the track's layout (straights, clothoid transitions, curves with cant) "
         "and irregularities (docs/track.md); none: straight perfect track",
+        default=None,
+    )
+    traction: Optional[TractionOptions] = spec(
+        "traction",
+        doc="a tractive or braking torque on each wheelset's axle, constant or as a table of "
+        "time (docs/creep.md); none: free rolling at the prescribed spin",
         default=None,
     )
     file: str = dataclasses.field(

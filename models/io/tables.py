@@ -20,6 +20,7 @@ __all__ = [
     "WHEEL_QUANTITIES",
     "STATE_COLUMNS",
     "wheel_columns",
+    "wheel_quantity",
     "csv_name",
     "bodies_csv_name",
     "csv_text",
@@ -33,7 +34,8 @@ WHEELS = ((1, "left"), (1, "right"), (2, "left"), (2, "right"))
 #: per-wheel quantities of the main CSV: (name, unit): creepages and creep forces (contact frame
 #: of the wheel's first patch; forces summed over its patches), normal force, the wheel's
 #: lateral and vertical forces on the rail in the track frame (EN 14363: Y positive to the
-#: track's left, Q the load, positive downwards) and the normal force of its flange patches
+#: track's left, Q the load, positive downwards), the normal force of its flange patches and the
+#: adhesion coefficient it uses, ``Tx/N`` (0 where the wheel is unloaded)
 WHEEL_QUANTITIES = (
     ("gamma1", "[-]"),
     ("gamma2", "[-]"),
@@ -45,10 +47,20 @@ WHEEL_QUANTITIES = (
     ("Y", "[N]"),
     ("Q", "[N]"),
     ("flange_N", "[N]"),
+    ("Tx/N", "[-]"),
 )
 
 #: the bogie state columns of the main CSV
 STATE_COLUMNS = ("t [s]", "y [m]", "psi [rad]", "dy [m/s]", "dpsi [rad/s]")
+
+
+def wheel_quantity(wheel, name: str) -> float:
+    """The quantity ``name`` of :data:`WHEEL_QUANTITIES` of a wheel record (an attribute of it;
+    ``Tx/N``: its longitudinal creep force over its normal force, 0 where ``N <= 0``)."""
+    if name == "Tx/N":
+        N = float(wheel.N)
+        return float(wheel.Tx) / N if N > 0.0 else 0.0
+    return getattr(wheel, name)
 
 
 def wheel_columns() -> list[str]:

@@ -66,6 +66,7 @@ from bogiesim.contact_user.wheelset_contact import FLANGE_ANGLE, ConeOnLineConta
 from bogiesim.models.io.parameters import ParameterSet
 from bogiesim.models.io.tables import WHEELS
 from bogiesim.models.physics import track as tk
+from bogiesim.models.physics.traction import solve_spin_offset
 
 __all__ = [
     "BogieWheelRail",
@@ -310,6 +311,12 @@ class BogieWheelRail:
         kernel is handed to the plain path, so exceptions and their messages are the same.
     contact : WheelsetContactModel, optional
         The wheel-rail geometry (default :func:`contact_model` of the parameter set).
+    traction : TractionTorque, optional
+        A torque on each wheelset's axle (:mod:`bogiesim.models.physics.traction`): each
+        wheelset's spin is then solved from its pitch balance (eq. TR1) at every force call, on
+        the plain paths (``fast`` is then False: the compiled kernels have no spin unknown), and
+        the force calls take the time ``t`` [s] of the torque table. None (default): the
+        prescribed spin ``v / r0``.
     track : StraightTrack or SectionTrack, optional
         The track (:func:`bogiesim.models.physics.track.build_track`); None or a straight
         perfect one: today's straight-track paths. Otherwise the force calls take the bogie
@@ -330,6 +337,7 @@ class BogieWheelRail:
         contact=None,
         track=None,
         load_transfer: float | None = None,
+        traction=None,
     ):
         check_speed(speed)
         self.law = creep_laws.get(creep_law)
@@ -359,7 +367,18 @@ class BogieWheelRail:
             self._geom = np.zeros(tk.N_GEOM * len(self.wheelset_x))
             self._frame = np.zeros(tk.N_OUT)
             self._scratch = np.zeros(tk.N_OUT)
+        #: the torques on the axles (None: the prescribed spin)
+        self.traction = traction
+        if traction is not None and traction.n_wheelsets != len(self.wheelset_x):
+            raise ValueError(
+                f"traction: {traction.n_wheelsets} torques for {len(self.wheelset_x)} wheelsets"
+            )
+        #: the last spin offsets dOmega [rad/s] per wheelset (the warm start; zeros without
+        #: traction)
+        self.spin_offsets = [0.0] * len(self.wheelset_x)
         self.fast = numba_available() if fast is None else bool(fast)
+        if traction is not None:
+            self.fast = False  # the kernels have no spin unknown (docstring)
         if self.fast:
             from bogiesim.models.physics import fast_wheel_rail as _fast  # imports numba
 
@@ -431,7 +450,13 @@ class BogieWheelRail:
         return (self.track_block,)
 
     def generalized_forces(
-        self, y: float, psi: float, dy: float, dpsi: float, s: float | None = None
+        self,
+        y: float,
+        psi: float,
+        dy: float,
+        dpsi: float,
+        s: float | None = None,
+        t: float = 0.0,
     ):
         """``(Q_y [N], Q_psi [N m])`` of all wheels on the bogie (paper eq. 22 + 26).
 
@@ -440,7 +465,7 @@ class BogieWheelRail:
         (contact off the tread, yaw out of range, no convergence, a non-finite force) to
         :meth:`generalized_forces_python`, which raises or returns as documented there.
         ``s`` [m]: the bogie centre's distance along a curved track (required there, else
-        ignored).
+        ignored); ``t`` [s]: the time of the ``traction`` torque table (else ignored).
         """
         if self.fast:
             Qy, Qpsi, status = self._kernel(
@@ -457,10 +482,16 @@ class BogieWheelRail:
             )
             if status == 0:
                 return Qy, Qpsi
-        return self.generalized_forces_python(y, psi, dy, dpsi, s)
+        return self.generalized_forces_python(y, psi, dy, dpsi, s, t)
 
     def generalized_forces_python(
-        self, y: float, psi: float, dy: float, dpsi: float, s: float | None = None
+        self,
+        y: float,
+        psi: float,
+        dy: float,
+        dpsi: float,
+        s: float | None = None,
+        t: float = 0.0,
     ):
         """``(Q_y [N], Q_psi [N m])``: the plain Python path of :meth:`generalized_forces`.
 
@@ -471,9 +502,9 @@ class BogieWheelRail:
         generalized forces (eq. 22 + 26). Tests check both paths agree to 1e-10.
         """
         if self.curved:
-            Qy, Qpsi = self._wheels_track(y, psi, dy, dpsi, s)
+            Qy, Qpsi = self._wheels_track(y, psi, dy, dpsi, s, t)
         else:
-            Qy, Qpsi = self._wheels(y, psi, dy, dpsi)
+            Qy, Qpsi = self._wheels(y, psi, dy, dpsi, t)
         return float(Qy), float(Qpsi)
 
     def track_geometry(self, s: float | None):
@@ -543,9 +574,80 @@ class BogieWheelRail:
         vys = Omega * xc + dy + x_i * cpsi * dpsi
         return y_r, psi_r, dy_r, dpsi_r, xc, yc, vxs, vys, dth
 
-    def _wheels_track(self, y, psi, dy, dpsi, s):
+    def _spin_offset(self, i, torque, t, patches, cy, cz, vc, w_rest, e_axle) -> float:
+        """The spin offset dOmega [rad/s] of wheelset ``i`` that balances ``torque`` [N m]
+        (:mod:`bogiesim.models.physics.traction`, eq. TR1), by
+        :func:`~bogiesim.models.physics.traction.solve_spin_offset` from the last solution.
+
+        ``t`` [s]: the time (for the message of an adhesion limit); ``patches``: the contact
+        model's patches; ``cy, cz``: the wheelset centre's lateral and
+        vertical position (the patches' points are relative to its ``x``); ``vc``: its velocity;
+        ``w_rest``: its angular velocity without the spin; ``e_axle``: the axle's direction. The
+        creepages are ``gamma_0 + dOmega dgamma`` (traction.py).
+        """
+        v = self.speed
+        spin = self.spin
+        ex, ey, ez = e_axle
+        wx = w_rest[0] + spin * ex
+        wy = w_rest[1] + spin * ey
+        wz = w_rest[2] + spin * ez
+        vcx, vcy, vcz = vc
+        rows = []
+        normal_moment = 0.0
+        for p in patches:
+            N = p.normal_force
+            if not N > 0.0:
+                continue
+            px, py, pz = p.point.tolist()
+            rx, ry, rz = px, py - cy, pz - cz
+            (t1x, t2x, nx), (t1y, t2y, ny), (t1z, t2z, nz) = p.frame.tolist()
+            sx = vcx + wy * rz - wz * ry
+            sy = vcy + wz * rx - wx * rz
+            sz = vcz + wx * ry - wy * rx
+            # e x r: the slip velocity per unit spin offset
+            qx, qy, qz = ey * rz - ez * ry, ez * rx - ex * rz, ex * ry - ey * rx
+            d1 = (qx * t1x + qy * t1y + qz * t1z) / v
+            d2 = (qx * t2x + qy * t2y + qz * t2z) / v
+            d6 = (ex * nx + ey * ny + ez * nz) / v
+            g1 = (sx * t1x + sy * t1y + sz * t1z) / v
+            g2 = (sx * t2x + sy * t2y + sz * t2z) / v
+            g6 = (wx * nx + wy * ny + wz * nz) / v
+            normal_moment += N * (qx * nx + qy * ny + qz * nz)
+            a, b = p.shape.semi_axes(N)
+            rows.append((g1, g2, g6, d1, d2, d6, N, a, b, p.shape))
+        law, params = self.law.forces, self.law_params
+        G, mu = self.G, self.friction
+
+        def moment(d):
+            m = normal_moment
+            for g1, g2, g6, d1, d2, d6, N, a, b, sh in rows:
+                Tx, Ty, Mz = law(
+                    g1 + d * d1,
+                    g2 + d * d2,
+                    g6 + d * d6,
+                    N,
+                    a,
+                    b,
+                    G,
+                    sh.C11,
+                    sh.C22,
+                    sh.C23,
+                    sh.C33,
+                    mu,
+                    v,
+                    params,
+                )
+                m += v * (d1 * Tx + d2 * Ty + d6 * Mz)
+            return m
+
+        d = solve_spin_offset(moment, torque, spin, self.spin_offsets[i], wheelset=i + 1, t=t)
+        self.spin_offsets[i] = d
+        return d
+
+    def _wheels_track(self, y, psi, dy, dpsi, s, t=0.0):
         """``(Q_y, Q_psi)`` on a curved track: the formulas of
         :func:`bogiesim.models.physics.fast_wheel_rail.bogie_track_forces_kernel`."""
+        torques = None if self.traction is None else self.traction.at(t)
         frame, geom = self.track_geometry(s)
         kappa_s = float(frame[tk.KAPPA])
         cpsi, spsi = math.cos(psi), math.sin(psi)
@@ -574,9 +676,22 @@ class BogieWheelRail:
             vcx = cth * vxs + sth * vys
             vcy = -sth * vxs + cth * vys
             vcz = dz
-            wx = dphi * cpr - spin * spr * cphi
-            wy = dphi * spr + spin * cpr * cphi
-            wz = dpsi + Omega + spin * sphi
+            spin_i = spin
+            if torques is not None:  # the spin from the pitch balance (traction.py, TR1)
+                spin_i += self._spin_offset(
+                    i,
+                    torques[i],
+                    t,
+                    st.patches,
+                    cy,
+                    cz,
+                    (vcx, vcy, vcz),
+                    (dphi * cpr, dphi * spr, dpsi + Omega),
+                    (-spr * cphi, cpr * cphi, sphi),
+                )
+            wx = dphi * cpr - spin_i * spr * cphi
+            wy = dphi * spr + spin_i * cpr * cphi
+            wz = dpsi + Omega + spin_i * sphi
             for p in st.patches:
                 px, py, pz = p.point.tolist()
                 (t1x, t2x, nx), (t1y, t2y, ny), (t1z, t2z, nz) = p.frame.tolist()
@@ -604,8 +719,9 @@ class BogieWheelRail:
                 Qpsi += xc * fys - (yc - y) * fxs + (rx * fy - ry * fx) + nz * Mz
         return Qy, Qpsi
 
-    def _wheels(self, y, psi, dy, dpsi):
+    def _wheels(self, y, psi, dy, dpsi, t=0.0):
         """``(Q_y, Q_psi)`` of :meth:`generalized_forces_python`."""
+        torques = None if self.traction is None else self.traction.at(t)
         cpsi, spsi = math.cos(psi), math.sin(psi)
         v = self.speed
         spin = self.spin
@@ -626,10 +742,23 @@ class BogieWheelRail:
             cphi, sphi = math.cos(st.roll), math.sin(st.roll)
             cx, cy, cz = x_i * cpsi, y_i, self.r0 + st.z
             vcx, vcy, vcz = v - x_i * spsi * dpsi, dy_i, dz
+            spin_i = spin
+            if torques is not None:  # the spin from the pitch balance (traction.py, TR1)
+                spin_i += self._spin_offset(
+                    i,
+                    torques[i],
+                    t,
+                    st.patches,
+                    cy,
+                    cz,
+                    (vcx, vcy, vcz),
+                    (dphi * cpsi, dphi * spsi, dpsi),
+                    (-spsi * cphi, cpsi * cphi, sphi),
+                )
             # omega = dpsi e_z + dphi e_x' + Omega e_axle, e_axle = Rz(psi) Rx(phi) e_y
-            wx = dphi * cpsi - spin * spsi * cphi
-            wy = dphi * spsi + spin * cpsi * cphi
-            wz = dpsi + spin * sphi
+            wx = dphi * cpsi - spin_i * spsi * cphi
+            wy = dphi * spsi + spin_i * cpsi * cphi
+            wz = dpsi + spin_i * sphi
             for p in st.patches:
                 px, py, pz = p.point.tolist()
                 px += cx
@@ -659,14 +788,20 @@ class BogieWheelRail:
         return Qy, Qpsi
 
     def evaluate(
-        self, y: float, psi: float, dy: float, dpsi: float, s: float | None = None
+        self,
+        y: float,
+        psi: float,
+        dy: float,
+        dpsi: float,
+        s: float | None = None,
+        t: float = 0.0,
     ) -> ContactEvaluation:
         """All contact quantities at one bogie state.
 
         With ``fast``, the compiled kernel of :mod:`bogiesim.models.physics.fast_wheel_rail`
         fills them in (about 12 us instead of 300 us, for the per-sample post-processing of the
         runs); every failure of the kernel is handed to :meth:`evaluate_python`, the plain
-        (reference) path. ``s`` [m]: as :meth:`generalized_forces`.
+        (reference) path. ``s`` [m], ``t`` [s]: as :meth:`generalized_forces`.
         """
         if self.fast:
             d = self._kernel_details
@@ -684,7 +819,7 @@ class BogieWheelRail:
             )
             if status == 0:
                 return self._evaluation_from_details(Qy, Qpsi, d.tolist())
-        return self.evaluate_python(y, psi, dy, dpsi, s)
+        return self.evaluate_python(y, psi, dy, dpsi, s, t)
 
     def _evaluation_from_details(self, Qy, Qpsi, d) -> ContactEvaluation:
         n_ws = len(self.wheelset_x)
@@ -725,7 +860,13 @@ class BogieWheelRail:
         )
 
     def evaluate_python(
-        self, y: float, psi: float, dy: float, dpsi: float, s: float | None = None
+        self,
+        y: float,
+        psi: float,
+        dy: float,
+        dpsi: float,
+        s: float | None = None,
+        t: float = 0.0,
     ) -> ContactEvaluation:
         """All contact quantities at one bogie state: the plain (numpy) reference path.
 
@@ -734,7 +875,8 @@ class BogieWheelRail:
         :meth:`generalized_forces_python` writes the same algebra out with floats.
         """
         if self.curved:
-            return self._evaluate_track(y, psi, dy, dpsi, s)
+            return self._evaluate_track(y, psi, dy, dpsi, s, t)
+        torques = None if self.traction is None else self.traction.at(t)
         cpsi, spsi = math.cos(psi), math.sin(psi)
         centre_B = np.array([0.0, y, self.h])
         Qy = 0.0
@@ -758,7 +900,20 @@ class BogieWheelRail:
             cphi, sphi = math.cos(phi), math.sin(phi)
             e_roll = np.array([cpsi, spsi, 0.0])
             e_axle = np.array([-spsi * cphi, cpsi * cphi, sphi])  # Rz(psi) Rx(phi) e_y
-            omega = dpsi * np.array([0.0, 0.0, 1.0]) + dphi * e_roll + self.spin * e_axle
+            spin_i = self.spin
+            if torques is not None:  # the spin from the pitch balance (traction.py, TR1)
+                spin_i += self._spin_offset(
+                    i,
+                    torques[i],
+                    t,
+                    st.patches,
+                    y_i,
+                    self.r0 + st.z,
+                    tuple(v_centre.tolist()),
+                    tuple((dpsi * np.array([0.0, 0.0, 1.0]) + dphi * e_roll).tolist()),
+                    tuple(e_axle.tolist()),
+                )
+            omega = dpsi * np.array([0.0, 0.0, 1.0]) + dphi * e_roll + spin_i * e_axle
             for p in st.patches:
                 point = np.array([x_c + p.point[0], p.point[1], p.point[2]])
                 N = float(p.normal_force)
@@ -817,10 +972,11 @@ class BogieWheelRail:
             (float(psi),) * len(self.wheelset_x),
         )
 
-    def _evaluate_track(self, y, psi, dy, dpsi, s) -> ContactEvaluation:
+    def _evaluate_track(self, y, psi, dy, dpsi, s, t=0.0) -> ContactEvaluation:
         """:meth:`evaluate_python` on a curved track: the vector functions in each wheelset's
         track frame (the kinematics of :meth:`_wheels_track`), forces turned into the frame at
         the bogie centre for ``Q_y, Q_psi``; the wheels' records keep their own track frame."""
+        torques = None if self.traction is None else self.traction.at(t)
         frame, geom = self.track_geometry(s)
         kappa_s = float(frame[tk.KAPPA])
         cpsi, spsi = math.cos(psi), math.sin(psi)
@@ -848,10 +1004,21 @@ class BogieWheelRail:
             cpr, spr = math.cos(psi_r), math.sin(psi_r)
             e_roll = np.array([cpr, spr, 0.0])
             e_axle = np.array([-spr * cphi, cpr * cphi, sphi])
+            spin_i = self.spin
+            if torques is not None:  # the spin from the pitch balance (traction.py, TR1)
+                spin_i += self._spin_offset(
+                    i,
+                    torques[i],
+                    t,
+                    st.patches,
+                    y_r,
+                    self.r0 + st.z,
+                    tuple(v_centre.tolist()),
+                    (dphi * cpr, dphi * spr, dpsi + v * kappa_s),
+                    tuple(e_axle.tolist()),
+                )
             omega = (
-                (dpsi + v * kappa_s) * np.array([0.0, 0.0, 1.0])
-                + dphi * e_roll
-                + self.spin * e_axle
+                (dpsi + v * kappa_s) * np.array([0.0, 0.0, 1.0]) + dphi * e_roll + spin_i * e_axle
             )
             rot = np.array([[cth, -sth, 0.0], [sth, cth, 0.0], [0.0, 0.0, 1.0]])
             for p in st.patches:

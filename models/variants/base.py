@@ -27,8 +27,9 @@ import numpy as np
 
 from bogiesim.models.io.parameters import ParameterSet
 from bogiesim.models.io.results import Trajectory
-from bogiesim.models.io.tables import WHEEL_QUANTITIES
+from bogiesim.models.io.tables import WHEEL_QUANTITIES, wheel_quantity
 from bogiesim.models.physics import track as tk
+from bogiesim.models.physics.traction import TractionTorque
 from bogiesim.models.physics.wheel_rail import WHEELS, BogieWheelRail, contact_model
 
 __all__ = [
@@ -140,6 +141,25 @@ def scenario_track(scenario):
     return _TRACKS[key]
 
 
+def scenario_traction(scenario) -> TractionTorque | None:
+    """The torques of the scenario's ``traction:`` block
+    (:class:`~bogiesim.models.physics.traction.TractionTorque`), or None without one."""
+    options = getattr(scenario, "traction", None)
+    if options is None:
+        return None
+    return TractionTorque(options.torque, options.time, options.factor)
+
+
+def check_traction(scenario, n_wheelsets: int) -> tuple[str, str] | None:
+    """``(key, problem)`` if the scenario's ``traction:`` block does not give one torque per
+    wheelset of a model with ``n_wheelsets``, else None."""
+    options = getattr(scenario, "traction", None)
+    if options is None:
+        return None
+    problem = options.check_wheelsets(n_wheelsets)
+    return None if problem is None else (f"traction.{problem[0]}", problem[1])
+
+
 def check_track(scenario, wheelset_x) -> tuple[str, str] | None:
     """Build the scenario's track (:func:`scenario_track`) before anything is computed:
     ``(key, problem)`` if the vehicle with its wheelsets at ``wheelset_x`` [m] from the
@@ -239,23 +259,25 @@ def two_dof_tables(
     contact=None,
     track=None,
     s0: float = 0.0,
+    traction=None,
 ):
     """``(wheels, track table)`` of the paper's 2-DOF bogie at the trajectory's samples.
 
     ``wheels``: (n, 4 x len(WHEEL_QUANTITIES)) per-wheel quantities (post-processing with
     :class:`~bogiesim.models.physics.wheel_rail.BogieWheelRail` on the run's contact model,
-    default the cones). ``track table``: on a curved or irregular ``track`` (the bogie centre at
-    ``s0 + v t``) the :class:`Table` of :attr:`RunResult.track`, else None.
+    default the cones; with the run's ``traction`` torques at the sample times). ``track
+    table``: on a curved or irregular ``track`` (the bogie centre at ``s0 + v t``) the
+    :class:`Table` of :attr:`RunResult.track`, else None.
     """
-    wr = BogieWheelRail(pset, speed, creep_law, contact=contact, track=track)
+    wr = BogieWheelRail(pset, speed, creep_law, contact=contact, track=track, traction=traction)
     rows = np.empty((traj.t.size, len(WHEELS) * len(WHEEL_QUANTITIES)))
     curved = wr.curved
     n_ws = len(wr.wheelset_x)
     ws = np.empty((traj.t.size, 2 * n_ws))
     for k in range(traj.t.size):
         s = s0 + speed * float(traj.t[k]) if curved else None
-        ev = wr.evaluate(traj.y[k], traj.psi[k], traj.dy[k], traj.dpsi[k], s)
-        rows[k] = [getattr(w, q) for w in ev.wheels for q, _ in WHEEL_QUANTITIES]
+        ev = wr.evaluate(traj.y[k], traj.psi[k], traj.dy[k], traj.dpsi[k], s, float(traj.t[k]))
+        rows[k] = [wheel_quantity(w, q) for w in ev.wheels for q, _ in WHEEL_QUANTITIES]
         ws[k, 0::2] = ev.wheelset_lateral
         ws[k, 1::2] = ev.wheelset_yaw
     if not curved:

@@ -73,9 +73,11 @@ from bogiesim.models.variants.base import (
     RunResult,
     check_initial_position,
     check_track,
+    check_traction,
     end_of_track_message,
     scenario_contact,
     scenario_track,
+    scenario_traction,
     track_window,
     two_dof_tables,
 )
@@ -177,6 +179,7 @@ class ExudynBogie2DOF(ExudynRun):
         track=None,
         start: float | None = None,
         maxwell_states: bool = True,
+        traction=None,
     ):
         if suspension not in ("suspended", "free"):
             raise ValueError(f"unknown suspension {suspension!r}")
@@ -207,6 +210,8 @@ class ExudynBogie2DOF(ExudynRun):
         self.wheelset_x = tuple(float(x) for x in pset.bogie.wheelset_x)
         self.track = track
         self.curved = not tk.is_straight_and_perfect(track)
+        #: torques on the axles (models/physics/traction.py); None: the prescribed spin
+        self.traction = traction
         #: the mass whose lateral inertial load in a curve the bogie carries [kg]: the bogie and
         #: the car body's share (ASSUMPTION of the 2-DOF model, as the reduced model's)
         self.lateral_mass = float(pset.bogie.mass) + 0.5 * float(pset.car_body.mass)
@@ -427,14 +432,16 @@ class ExudynBogie2DOF(ExudynRun):
     def _new_wheel_rail(self):
         """The wheel-rail force object (fast kernel if ``fast`` and numba is installed)."""
         track = self.track if self.curved else None
-        if self.fast:
-            wr = BogieWheelRail(
-                self.pset, self.speed, self.creep_law, contact=self.contact, track=track
-            )
-        else:
-            wr = BogieWheelRail(
-                self.pset, self.speed, self.creep_law, fast=False, contact=self.contact, track=track
-            )
+        # with traction the plain force path runs (BogieWheelRail: no spin unknown in the kernel)
+        wr = BogieWheelRail(
+            self.pset,
+            self.speed,
+            self.creep_law,
+            fast=None if self.fast else False,
+            contact=self.contact,
+            track=track,
+            traction=self.traction,
+        )
         self._block = None
         if self.curved and wr.fast:
             from bogiesim.models.physics import fast_wheel_rail as fw  # numba: only when used
@@ -488,14 +495,14 @@ class ExudynBogie2DOF(ExudynRun):
         try:
             if self.curved:
                 s = self.distance(t)
-                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, s)
+                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, s, t)
                 Fy, Mz = self._track_loads(s)
                 Qy += Fy
                 Qpsi += Mz
             else:
-                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi)
-        except ContactSolverError as exc:
-            self._record_failure(STATUS_CONTACT, str(exc))
+                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, None, t)
+        except ContactSolverError as exc:  # or a torque beyond the adhesion limit (traction.py)
+            self._record_failure(getattr(exc, "status", STATUS_CONTACT), str(exc))
             raise
         except ValueError as exc:  # a wheelset off the track's layout
             self._record_failure(STATUS_CONTACT, str(exc))
@@ -724,14 +731,17 @@ class Exudyn2DOFVariant:
                 f"{out.sample_period:g} s is below the integrator's step "
                 f"{integ.step_size:g} s: samples would only repeat steps",
             )
-        return check_track(scenario, pset.bogie.wheelset_x) or check_initial_position(
-            scenario, pset
+        return (
+            check_traction(scenario, len(pset.bogie.wheelset_x))
+            or check_track(scenario, pset.bogie.wheelset_x)
+            or check_initial_position(scenario, pset)
         )
 
     def run(self, scenario, pset, speed: float, end_time: float):
         integ = scenario.integrator
         contact = scenario_contact(scenario, pset)
         track = scenario_track(scenario)
+        traction = scenario_traction(scenario)
         if tk.is_straight_and_perfect(track):
             track, s0, run_time, ends = None, 0.0, end_time, False
         else:
@@ -748,11 +758,14 @@ class Exudyn2DOFVariant:
             contact=contact,
             track=track,
             start=s0,
+            traction=traction,
         )
         traj = model.simulate(scenario.initial, run_time, scenario.outputs.sample_period)
         if ends and traj.status == "ok":
             traj = end_of_track_message(traj, track, s0, speed)
-        wheels, table = two_dof_tables(traj, pset, speed, scenario.creep_law, contact, track, s0)
+        wheels, table = two_dof_tables(
+            traj, pset, speed, scenario.creep_law, contact, track, s0, traction
+        )
         return RunResult(traj, wheels, track=table)
 
     def linear_system(self, pset, speed: float, suspension: str, creep_law: str, scenario=None):

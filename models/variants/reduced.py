@@ -70,9 +70,11 @@ from bogiesim.models.variants.base import (
     RunResult,
     check_initial_position,
     check_track,
+    check_traction,
     end_of_track_message,
     scenario_contact,
     scenario_track,
+    scenario_traction,
     track_window,
     two_dof_tables,
 )
@@ -117,6 +119,9 @@ class ReducedBogieModel:
     start : float, optional
         The bogie centre's distance along the track at t = 0 [m] (default: the rear wheelset at
         the track's start, :func:`~bogiesim.models.variants.base.track_window`).
+    traction : TractionTorque, optional
+        Torques on the axles (:mod:`bogiesim.models.physics.traction`); the plain Python forces
+        then run (``fast`` False), at the right-hand side's time.
     """
 
     def __init__(
@@ -130,13 +135,16 @@ class ReducedBogieModel:
         contact=None,
         track=None,
         start: float | None = None,
+        traction=None,
     ):
         if suspension not in ("suspended", "free"):
             raise ValueError(f"unknown suspension {suspension!r}")
         self.pset = pset
         self.speed = speed
+        #: torques on the axles (models/physics/traction.py); None: the prescribed spin
+        self.traction = traction
         self.wheel_rail = BogieWheelRail(
-            pset, speed, creep_law, fast=fast, contact=contact, track=track
+            pset, speed, creep_law, fast=fast, contact=contact, track=track, traction=traction
         )
         self.contact = self.wheel_rail.contact
         self.elements = secondary_elements(pset) if suspension == "suspended" else []
@@ -276,35 +284,44 @@ class ReducedBogieModel:
                 return Sy, Spsi
         return suspension_forces(self.elements, self.h, y, psi, dy, dpsi)
 
-    def generalized_forces(self, q, dq, s: float | None = None) -> np.ndarray:
+    def generalized_forces(self, q, dq, s: float | None = None, t: float = 0.0) -> np.ndarray:
         """[Q_y, Q_psi] of suspension, creep and normal reactions at (q, dq); on a curved track
-        at the bogie centre's distance ``s`` [m], with the frame's inertial loads."""
+        at the bogie centre's distance ``s`` [m], with the frame's inertial loads; ``t`` [s]:
+        the time of a traction torque table."""
         y, psi = q
         dy, dpsi = dq
-        if self.curved:
+        if self.traction is not None:  # the time of the torque table
+            Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, s, t)
+        elif self.curved:
             Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, s)
+        else:  # (a replaced wheel-rail model may take the state alone)
+            Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi)
+        if self.curved:
             Fy, Mz = self.track_loads(s)
             Qy += Fy
             Qpsi += Mz
-        else:
-            Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi)
         if self.elements:
             Sy, Spsi = self.suspension_forces(y, psi, dy, dpsi)
             Qy += Sy
             Qpsi += Spsi
         return np.array([Qy, Qpsi])
 
-    def generalized_forces_python(self, q, dq, s: float | None = None) -> np.ndarray:
+    def generalized_forces_python(
+        self, q, dq, s: float | None = None, t: float = 0.0
+    ) -> np.ndarray:
         """:meth:`generalized_forces` by the plain Python paths (wheel-rail and suspension)."""
         y, psi = q
         dy, dpsi = dq
-        if self.curved:
+        if self.traction is not None:  # the time of the torque table
+            Qy, Qpsi = self.wheel_rail.generalized_forces_python(y, psi, dy, dpsi, s, t)
+        elif self.curved:
             Qy, Qpsi = self.wheel_rail.generalized_forces_python(y, psi, dy, dpsi, s)
+        else:  # (a replaced wheel-rail model may take the state alone)
+            Qy, Qpsi = self.wheel_rail.generalized_forces_python(y, psi, dy, dpsi)
+        if self.curved:
             Fy, Mz = self.track_loads(s)
             Qy += Fy
             Qpsi += Mz
-        else:
-            Qy, Qpsi = self.wheel_rail.generalized_forces_python(y, psi, dy, dpsi)
         if self.elements:
             Sy, Spsi = suspension_forces(self.elements, self.h, y, psi, dy, dpsi)
             Qy += Sy
@@ -347,7 +364,10 @@ class ReducedBogieModel:
             if status == 0:
                 return dx
             return self._rhs_after_status(x, dx, status, t)
-        if self.curved:
+        if self.traction is not None:  # the time of the torque table
+            s = self.distance(t) if self.curved else None
+            Q = self.generalized_forces(x[:2], x[2:], s, t)
+        elif self.curved:
             Q = self.generalized_forces(x[:2], x[2:], self.distance(t))
         else:
             Q = self.generalized_forces(x[:2], x[2:])
@@ -378,7 +398,13 @@ class ReducedBogieModel:
             wr = self.wheel_rail.generalized_forces_python
         else:
             wr = self.wheel_rail.generalized_forces
-        if self.curved:
+        if self.traction is not None:  # the time of the torque table
+            Qy, Qpsi = wr(y, psi, dy, dpsi, s, t)
+            if self.curved:
+                Fy, Mz = self.track_loads(s)
+                Qy += Fy
+                Qpsi += Mz
+        elif self.curved:
             Qy, Qpsi = wr(y, psi, dy, dpsi, s)
             Fy, Mz = self.track_loads(s)
             Qy += Fy
@@ -433,7 +459,10 @@ class ReducedBogieModel:
         self.n_rhs += 1
         if self.maxwell:
             return self.rhs_maxwell(t, x, python=True)
-        if self.curved:
+        if self.traction is not None:  # the time of the torque table
+            s = self.distance(t) if self.curved else None
+            Q = self.generalized_forces_python(x[:2], x[2:], s, t)
+        elif self.curved:
             Q = self.generalized_forces_python(x[:2], x[2:], self.distance(t))
         else:
             Q = self.generalized_forces_python(x[:2], x[2:])
@@ -587,7 +616,11 @@ class ReducedBogieModel:
                 exc.t,
             )
         except ContactSolverError as exc:
-            status, message, stop_time = STATUS_CONTACT, str(exc), float(t_eval[k - 1])
+            # a contact failure, or a traction torque beyond the adhesion limit (its own status
+            # and time: models/physics/traction.py)
+            status = getattr(exc, "status", STATUS_CONTACT)
+            message = str(exc)
+            stop_time = float(getattr(exc, "time", t_eval[k - 1]))
         wall = time.perf_counter() - start
         X = np.array(samples).T
         t = t_eval[: X.shape[1]]
@@ -769,8 +802,10 @@ class ReducedVariant:
                 "is a block of the multibody model; the reduced model would "
                 "ignore it (run with model: multibody, or remove the block)",
             )
-        return check_track(scenario, pset.bogie.wheelset_x) or check_initial_position(
-            scenario, pset
+        return (
+            check_traction(scenario, len(pset.bogie.wheelset_x))
+            or check_track(scenario, pset.bogie.wheelset_x)
+            or check_initial_position(scenario, pset)
         )
 
     def model(self, scenario, pset, speed: float, creep_law: str | None = None):
@@ -781,6 +816,7 @@ class ReducedVariant:
             creep_law or scenario.creep_law,
             contact=scenario_contact(scenario, pset),
             track=scenario_track(scenario),
+            traction=scenario_traction(scenario),
         )
 
     def run(self, scenario, pset, speed: float, end_time: float):
@@ -805,7 +841,14 @@ class ReducedVariant:
         if ends and traj.status == "ok":
             traj = end_of_track_message(traj, track, s0, speed)
         wheels, table = two_dof_tables(
-            traj, pset, speed, scenario.creep_law, scenario_contact(scenario, pset), track, s0
+            traj,
+            pset,
+            speed,
+            scenario.creep_law,
+            scenario_contact(scenario, pset),
+            track,
+            s0,
+            scenario_traction(scenario),
         )
         return RunResult(traj, wheels, track=table)
 

@@ -14,6 +14,7 @@ from bogiesim.errors import InputError, suggest
 from bogiesim.models.analysis import bifurcation
 from bogiesim.models.io.output_folder import OutputFolder
 from bogiesim.models.io.results import versions
+from bogiesim.models.io.traction_options import refuse_traction
 from bogiesim.models.variants import registry
 
 __all__ = ["run_bifurcation"]
@@ -48,6 +49,7 @@ def run_bifurcation(
         Also the ramp method (:func:`bogiesim.models.analysis.bifurcation.ramp_critical_speed`)
         on ``ramp_model``: the speed lowered from ``from`` to ``to`` in ``step`` every 10 s.
     """
+    refuse_traction(scenario, "the bifurcation analysis")
     if creep_law is not None and creep_law not in creep_laws.NAMES:
         raise InputError(
             "creep law",

@@ -23,6 +23,7 @@ from bogiesim.models.io.output_folder import OutputFolder
 from bogiesim.models.io.results import versions
 from bogiesim.models.io.scenario import Scenario
 from bogiesim.models.io.tables import csv_text
+from bogiesim.models.io.traction_options import refuse_traction
 from bogiesim.models.io.units import KMH
 from bogiesim.models.variants.base import scenario_contact
 
@@ -60,6 +61,7 @@ def run_curving(
         (:func:`bogiesim.models.analysis.curving.curve_cant_and_speed`; each row gives both).
     direction : {"left", "right"}
     """
+    refuse_traction(scenario, "the quasi-static curving")
     radii = [float(r) for r in radii_m]
     if not radii or min(radii) <= 0.0 or not all(math.isfinite(r) for r in radii):
         raise InputError("--radii", "", "radii must be positive and finite [m]")

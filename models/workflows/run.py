@@ -38,7 +38,7 @@ from bogiesim.models.io.tables import (
 )
 from bogiesim.models.io.units import KMH
 from bogiesim.models.variants import registry
-from bogiesim.models.variants.base import RunResult
+from bogiesim.models.variants.base import RunResult, scenario_traction
 from bogiesim.models.workflows.accuracy import VARIANTS as ACCURACY_VARIANTS
 from bogiesim.models.workflows.accuracy import run_to_accuracy
 
@@ -168,7 +168,36 @@ def summarize(
         )
         if track is not None:
             out["track"] = _track_measures(track, scenario, pset, wheels)
+    if getattr(scenario, "traction", None) is not None:
+        out["traction"] = _traction_measures(traj, scenario, pset, wheels)
     return out
+
+
+def _traction_measures(traj, scenario, pset, wheels) -> dict:
+    """The ``traction`` entry of a run with a ``traction:`` block (:func:`summarize`): the
+    torques at the run's end, and per wheel the largest adhesion coefficient ``|Tx/N|`` it
+    used (with its time) against the friction coefficient (models/physics/traction.py)."""
+    torque = scenario_traction(scenario)
+    assert torque is not None
+    t_end = float(traj.t[-1]) if traj.t.size else 0.0
+    entry: dict = {
+        "largest_torque_Nm": _round(torque.largest()),
+        "torque_at_end_Nm": [_round(x) for x in torque.at(t_end)],
+        "friction_coefficient": pset.wheel_rail.friction_coefficient,
+        "wheels": {},
+    }
+    if wheels is None or not wheels.size:
+        return entry
+    names = wheel_columns()
+    for i, side in WHEELS:
+        a = wheels[:, names.index(f"ws{i}_{side}_Tx/N [-]")]
+        k = int(np.argmax(np.abs(a)))
+        entry["wheels"][f"ws{i}_{side}"] = {
+            "max_abs_Tx_over_N": _round(float(abs(a[k]))),
+            "at_s": _round(float(traj.t[k])),
+            "Tx_over_N_at_end": _round(float(a[-1])),
+        }
+    return entry
 
 
 def _track_measures(track, scenario, pset, wheels) -> dict:

@@ -14,6 +14,7 @@ from bogiesim.models.analysis import stability
 from bogiesim.models.io.output_folder import OutputFolder
 from bogiesim.models.io.parameters import ParameterSet
 from bogiesim.models.io.results import versions
+from bogiesim.models.io.traction_options import refuse_traction
 from bogiesim.models.variants import registry
 
 __all__ = ["run_stability"]
@@ -56,6 +57,7 @@ def run_stability(
     dict
         The content of ``stability.json``.
     """
+    refuse_traction(scenario, "the linear stability analysis")
     pset = pset if pset is not None else scenario.load_parameters()
     variant = registry.check_scenario(scenario, pset, model)
     stability.check_creep_law(creep_law, scenario)  # before the folder is touched

@@ -34,6 +34,7 @@ from bogiesim.models.io.campaign import QUANTITIES, Compute, one_parameter_campa
 from bogiesim.models.io.output_folder import OutputFolder
 from bogiesim.models.io.ranges import parse_speed_range
 from bogiesim.models.io.results import versions
+from bogiesim.models.io.traction_options import refuse_traction
 from bogiesim.models.variants import registry
 from bogiesim.models.workflows.campaign import run_points
 
@@ -155,6 +156,7 @@ def run_sweep(
     dict
         The content of ``sweep.json``.
     """
+    refuse_traction(scenario, "a parameter sweep of critical speeds")
     progress = progress or (lambda s: None)
     if analysis not in ANALYSES:
         raise InputError(

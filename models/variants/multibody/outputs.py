@@ -155,13 +155,15 @@ class OutputTables:
 
         def main_values(w, side):
             """The main CSV's quantities of one wheel: the outputs, plus Y, Q (track frame,
-            EN 14363 signs) and the flange patch's normal force from N, Ty and the angle."""
+            EN 14363 signs), the flange patch's normal force from N, Ty and the angle, and the
+            adhesion coefficient Tx/N."""
             N, Ty, delta = w[index["N"]], w[index["Ty"]], w[index["contact_angle"]]
             ny, nz = -side * math.sin(delta), math.cos(delta)
             extra = {
                 "Y": -(nz * Ty + ny * N),
                 "Q": -ny * Ty + nz * N,
                 "flange_N": N if delta > FLANGE_ANGLE else 0.0,
+                "Tx/N": w[index["Tx"]] / N if N > 0.0 else 0.0,
             }
             return [extra[q] if q in extra else w[index[q]] for q in WHEEL_QUANTITIES_2DOF]
 

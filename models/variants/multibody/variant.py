@@ -48,6 +48,12 @@ class MultibodyVariant:
                 "forces from the paper's static split); remove it or use 'wheelsets: "
                 "flexible'",
             )
+        if getattr(scenario, "traction", None) is not None:
+            return (
+                "traction",
+                "the multibody model keeps the prescribed spin v / r0 (its wheelsets' pitch is "
+                "locked); run the block with model: reduced or exudyn_2dof",
+            )
         problem = check_track(scenario, _wheelset_positions(scenario, pset))
         if problem:
             return problem

@@ -102,3 +102,48 @@ def test_unknown_parameter_set(tmp_path):
         "paper_bogie",
         "no such parameter set",
     )
+
+
+# -- the traction: block (issue 14) -------------------------------------------------------------
+
+
+def _with_traction(block):
+    return lambda d: d.update({"traction": block})
+
+
+def test_traction_block_loads(tmp_path):
+    data = yaml.safe_load((ROOT / "scenarios" / "paper_suspended_bogie.yaml").read_text())
+    data["traction"] = {
+        "torque [N m]": [12000, -5000],
+        "time [s]": [0, 2],
+        "torque factor [-]": [0, 1],
+    }
+    p = tmp_path / "s.yaml"
+    p.write_text(yaml.safe_dump(data, sort_keys=False))
+    s = load_scenario(p)
+    assert s.traction.torque == (12000.0, -5000.0)
+    assert s.traction.time == (0.0, 2.0) and s.traction.factor == (0.0, 1.0)
+
+
+@pytest.mark.parametrize(
+    "block, key, problem",
+    [
+        ({"torque [N m]": []}, "traction.torque [N m]", "must not be empty"),
+        ({"torque [N m]": [1e9, 0]}, "traction.torque [N m]", "at most 300000 N m"),
+        ({"torque [N m]": [float("nan"), 0]}, "traction.torque [N m]", "finite"),
+        ({"torque [N m]": [1, 1], "time [s]": [0, 1]}, "traction.torque factor [-]", "missing"),
+        (
+            {"torque [N m]": [1, 1], "time [s]": [0, 1], "torque factor [-]": [1]},
+            "traction.torque factor [-]",
+            "as many entries as time [s] (2)",
+        ),
+        (
+            {"torque [N m]": [1, 1], "time [s]": [1, 0], "torque factor [-]": [1, 1]},
+            "traction.time [s]",
+            "times must increase",
+        ),
+        ({"torque": [1, 1]}, "traction.torque", "Best matches are 'torque [N m]'"),
+    ],
+)
+def test_bad_traction_blocks(tmp_path, block, key, problem):
+    _bad(tmp_path, _with_traction(block), key, problem)
