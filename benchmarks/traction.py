@@ -4,9 +4,9 @@
     python benchmarks/traction.py            # 200 force calls per case, 3 timed runs per row
     python benchmarks/traction.py --quick    # 50 calls, 1 run
 
-The traction path solves each wheelset's spin from its pitch balance at every force call on the
-plain Python forces (models/physics/traction.py); the runs without it use the compiled kernels.
-Force calls: ``BogieWheelRail.generalized_forces`` of the paper's bogie at 100 km/h near the
+The traction path solves each wheelset's spin from its pitch balance at every force call
+(models/physics/traction.py), in the compiled kernel on straight track
+(models/physics/fast_traction.py) and on the plain Python path. Force calls: ``BogieWheelRail.generalized_forces`` of the paper's bogie at 100 km/h near the
 centred state (a slowly moving state, as in a run, so that the warm start works as it does
 there). Runs: ``scenarios/traction_wet_rail.yaml`` (Polach wet, 24 kN m) at 100 km/h, 20 s, the
 scenario's fixed first step (no accuracy check), by ``registry.get(model).run``, against the same
@@ -39,26 +39,17 @@ from bogiesim.models.variants import registry  # noqa: E402
 SCENARIO = HERE.parent / "scenarios" / "traction_wet_rail.yaml"
 
 
-def force_call_us(law: str, traction: bool, calls: int) -> float:
+def force_call_us(law: str, traction: bool, fast: bool, calls: int) -> float:
+    """Mean wall time [us] of one force call of the four wheels."""
     pset = load_parameter_set("paper_locomotive_bogie")
     wr = BogieWheelRail(
         pset,
         100 / 3.6,
         law,
-        fast=None if not traction else False,
+        fast=None if fast else False,
         traction=TractionTorque([20000.0, 20000.0]) if traction else None,
     )
     wr.generalized_forces(0.001, 0.0, 0.0, 0.0)  # warm-up (kernel load, warm start)
-    start = time.perf_counter()
-    for k in range(calls):
-        wr.generalized_forces(0.001 + 1e-7 * k, 1e-7 * k, 0.0, 0.0)
-    return (time.perf_counter() - start) / calls * 1e6
-
-
-def plain_call_us(law: str, calls: int) -> float:
-    pset = load_parameter_set("paper_locomotive_bogie")
-    wr = BogieWheelRail(pset, 100 / 3.6, law, fast=False)
-    wr.generalized_forces(0.001, 0.0, 0.0, 0.0)
     start = time.perf_counter()
     for k in range(calls):
         wr.generalized_forces(0.001 + 1e-7 * k, 1e-7 * k, 0.0, 0.0)
@@ -89,13 +80,11 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     calls, repeats = (50, 1) if args.quick else (200, 3)
     print(f"load average before: {os.getloadavg()[0]:.2f}")
-    print("| law | force call, compiled [us] | plain [us] | with traction [us] |")
-    print("|---|---|---|---|")
+    print("| law | compiled [us] | compiled, traction [us] | plain [us] | plain, traction [us] |")
+    print("|---|---|---|---|---|")
     for law in ("johnson_vermeulen", "polach", "fastsim"):
-        print(
-            f"| {law} | {force_call_us(law, False, calls):.1f} | {plain_call_us(law, calls):.1f} "
-            f"| {force_call_us(law, True, calls):.1f} |"
-        )
+        t = [force_call_us(law, tr, fast, calls) for fast in (True, False) for tr in (False, True)]
+        print(f"| {law} | {t[0]:.1f} | {t[1]:.1f} | {t[2]:.1f} | {t[3]:.1f} |")
     print("| model | 20 s run without the block [s] | with it [s] | ratio |")
     print("|---|---|---|---|")
     for model in ("reduced", "exudyn_2dof"):

@@ -19,6 +19,11 @@ It never raises: a contact failure or a non-finite result comes back as a status
 documented exception (or returns the same non-finite numbers). Tests check both paths agree to
 1e-10 relative over a grid of states (``tests/unit/models/test_fast_wheel_rail.py``).
 
+Traction (models/physics/traction.py): with torque slots in ``P`` each wheelset's spin offset
+is solved from its pitch balance before its patches' forces (:func:`wheelset_spin_offset`, by
+:mod:`bogiesim.models.physics.fast_traction`), its warm start in ``warm[n + i]``; the
+straight-track kernel only.
+
 Parameter vector ``P`` (:func:`parameters`): see the ``P_*`` indices below.
 """
 
@@ -58,6 +63,7 @@ from bogiesim.contact_user.fast_geometry import (
 )
 from bogiesim.contact_user.geometry import NEWTON_MAX_ITER, NEWTON_TOLERANCE
 from bogiesim.contact_user.wheelset_contact import FLANGE_ANGLE, KIND_CONE
+from bogiesim.models.physics import fast_traction as ft
 from bogiesim.models.physics import track as _track
 from bogiesim.models.physics.track import (
     G_ALIGN,
@@ -121,11 +127,25 @@ ERR_TRACK = 13
 patch_forces = creep_laws.compiled_patch_forces()
 
 # fixed slots of the parameter vector; then the contact model's parameters
-# (``P[N_FIXED:N_FIXED + P[P_N_CONTACT]]``) and the creep law's (the rest)
-(P_SPEED, P_SPIN, P_G, P_LOAD, P_FRICTION, P_LAW, P_TOL, P_MAX_ITER, P_KIND, P_N_CONTACT, P_R0) = (
-    range(11)
-)
-N_FIXED = 11
+# (``P[N_FIXED:N_FIXED + P[P_N_CONTACT]]``), the creep law's (``P[P_N_LAW]`` of them) and, with
+# a traction torque, the torque on each wheelset [N m] (``P[P_N_TORQUE]`` of them, 0 without:
+# BogieWheelRail writes them before each call, models/physics/traction.py)
+(
+    P_SPEED,
+    P_SPIN,
+    P_G,
+    P_LOAD,
+    P_FRICTION,
+    P_LAW,
+    P_TOL,
+    P_MAX_ITER,
+    P_KIND,
+    P_N_CONTACT,
+    P_R0,
+    P_N_LAW,
+    P_N_TORQUE,
+) = range(13)
+N_FIXED = 13
 # the cone-on-line contact's parameters (ConeOnLineContact.kernel_parameters)
 C_HALF_GAUGE, C_CONE_SLOPE, C_R0, C_TREAD, C_CA, C_CB, C_C11, C_C22, C_C23, C_C33 = range(10)
 
@@ -191,7 +211,8 @@ def parameters(wr) -> np.ndarray:
     """The kernel's parameter vector of a :class:`bogiesim.models.physics.wheel_rail.BogieWheelRail`."""
     contact = np.asarray(wr.contact.kernel_parameters(), dtype=float)
     law = np.asarray(wr.law_params, dtype=float)
-    P = np.empty(N_FIXED + contact.size + law.size)
+    n_torque = len(wr.wheelset_x) if getattr(wr, "traction", None) is not None else 0
+    P = np.empty(N_FIXED + contact.size + law.size + n_torque)
     P[P_SPEED] = wr.speed
     P[P_SPIN] = wr.spin
     P[P_G] = wr.G
@@ -203,9 +224,92 @@ def parameters(wr) -> np.ndarray:
     P[P_KIND] = wr.contact.kernel_kind
     P[P_N_CONTACT] = contact.size
     P[P_R0] = wr.r0
+    P[P_N_LAW] = law.size
+    P[P_N_TORQUE] = n_torque
     P[N_FIXED : N_FIXED + contact.size] = contact
-    P[N_FIXED + contact.size :] = law
+    P[N_FIXED + contact.size : N_FIXED + contact.size + law.size] = law
+    P[N_FIXED + contact.size + law.size :] = 0.0
     return P
+
+
+def torque_slots(P: np.ndarray) -> slice:
+    """The slots of the wheelsets' torques [N m] in the parameter vector ``P``."""
+    start = N_FIXED + int(P[P_N_CONTACT]) + int(P[P_N_LAW])
+    return slice(start, start + int(P[P_N_TORQUE]))
+
+
+@jit(
+    "Tuple((float64, int64))(float64, float64, float64, float64, int64, float64, float64, "
+    "float64[::1], float64[::1], float64, float64, float64, float64, float64, float64, float64, "
+    "float64, float64, float64, float64)"
+)
+def wheelset_spin_offset(
+    torque,
+    guess,
+    spin,
+    v,
+    law,
+    G,
+    friction,
+    LP,
+    out,
+    cy,
+    cz,
+    vcx,
+    vcy,
+    vcz,
+    wx0,
+    wy0,
+    wz0,
+    ex,
+    ey,
+    ez,
+):
+    """``(dOmega [rad/s], status)`` of one wheelset from the patches in ``out`` (the twin of
+    ``BogieWheelRail._spin_offset``): the patch rows of :mod:`bogiesim.models.physics.
+    fast_traction` in the kernel's frames (t1 = e_x, t2 = [0, n_z, -n_y], n = [0, n_y, n_z]),
+    then :func:`~bogiesim.models.physics.fast_traction.solve_spin_kernel`. ``w0``: the angular
+    velocity without the spin, ``e``: the axle; ``guess`` NaN: no warm start."""
+    n_patch = int(out[POSE + 6])
+    rows = np.empty((MAX_PATCHES, ft.N_ROW))
+    wx = wx0 + spin * ex
+    wy = wy0 + spin * ey
+    wz = wz0 + spin * ez
+    nm = 0.0
+    n = 0
+    for k in range(n_patch):
+        j = PATCHES + k * PATCH_SLOTS
+        N = out[j + S_N]
+        if not N > 0.0:
+            continue
+        rx = out[j + S_X]
+        ry = out[j + S_Y] - cy
+        rz = out[j + S_Z] - cz
+        ny = out[j + S_NY]
+        nz = out[j + S_NZ]
+        sx = vcx + wy * rz - wz * ry
+        sy = vcy + wz * rx - wx * rz
+        sz = vcz + wx * ry - wy * rx
+        qx = ey * rz - ez * ry
+        qy = ez * rx - ex * rz
+        qz = ex * ry - ey * rx
+        s3 = N ** (1.0 / 3.0)
+        rows[n, ft.R_G1] = sx / v
+        rows[n, ft.R_G2] = (sy * nz - sz * ny) / v
+        rows[n, ft.R_G6] = (wy * ny + wz * nz) / v
+        rows[n, ft.R_D1] = qx / v
+        rows[n, ft.R_D2] = (qy * nz - qz * ny) / v
+        rows[n, ft.R_D6] = (ey * ny + ez * nz) / v
+        rows[n, ft.R_N] = N
+        rows[n, ft.R_A] = out[j + S_CA] * s3
+        rows[n, ft.R_B] = out[j + S_CB] * s3
+        rows[n, ft.R_C11] = out[j + S_C11]
+        rows[n, ft.R_C22] = out[j + S_C22]
+        rows[n, ft.R_C23] = out[j + S_C23]
+        rows[n, ft.R_C33] = out[j + S_C33]
+        nm += N * (qy * ny + qz * nz)
+        n += 1
+    return ft.solve_spin_kernel(torque, guess, spin, rows, n, law, G, friction, v, LP, nm)
 
 
 ROW = PATCHES + MAX_PATCHES * PATCH_SLOTS  # a table contact's interpolated row
@@ -377,7 +481,8 @@ def bogie_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details):
     xs : numpy.ndarray
         Wheelset positions x_i in the bogie frame [m].
     warm : numpy.ndarray
-        Roll of each wheelset at the previous call [rad] (NaN: none), updated (warm start).
+        Roll of each wheelset at the previous call [rad] (NaN: none), updated (warm start);
+        with traction torques then each wheelset's last spin offset [rad/s] (2 n entries).
     out : numpy.ndarray
         :func:`new_scratch`.
     details : numpy.ndarray
@@ -405,13 +510,17 @@ def bogie_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details):
     kind = int(P[P_KIND])
     n_contact = int(P[P_N_CONTACT])
     C = P[N_FIXED : N_FIXED + n_contact]
-    LP = P[N_FIXED + n_contact :]
+    n_law = int(P[P_N_LAW])
+    LP = P[N_FIXED + n_contact : N_FIXED + n_contact + n_law]
+    n_torque = int(P[P_N_TORQUE])
+    torques = N_FIXED + n_contact + n_law
+    n_ws = xs.shape[0]
     tol = P[P_TOL]
     max_iter = int(P[P_MAX_ITER])
     want = details.shape[0] > 0
     Qy = 0.0
     Qpsi = 0.0
-    for i in range(xs.shape[0]):
+    for i in range(n_ws):
         x_i = xs[i]
         y_i = y + x_i * spsi
         dy_i = dy + x_i * cpsi * dpsi
@@ -430,9 +539,37 @@ def bogie_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details):
         vcx = v - x_i * spsi * dpsi
         vcy = dy_i
         vcz = dz
-        wx = dphi * cpsi - spin * spsi * cphi
-        wy = dphi * spsi + spin * cpsi * cphi
-        wz = dpsi + spin * sphi
+        spin_i = spin
+        if n_torque > 0:  # the spin from the pitch balance (models/physics/traction.py, TR1)
+            d_spin, st = wheelset_spin_offset(
+                P[torques + i],
+                warm[n_ws + i],
+                spin,
+                v,
+                law,
+                G,
+                friction,
+                LP,
+                out,
+                cy,
+                cz,
+                vcx,
+                vcy,
+                vcz,
+                dphi * cpsi,
+                dphi * spsi,
+                dpsi,
+                -spsi * cphi,
+                cpsi * cphi,
+                sphi,
+            )
+            if st != OK:
+                return 0.0, 0.0, st
+            warm[n_ws + i] = d_spin
+            spin_i = spin + d_spin
+        wx = dphi * cpsi - spin_i * spsi * cphi
+        wy = dphi * spsi + spin_i * cpsi * cphi
+        wz = dpsi + spin_i * sphi
         base = i * (WHEELSET_SLOTS + 2 * WHEEL_SLOTS)
         if want:
             details[base] = y_i
@@ -775,7 +912,7 @@ def bogie_track_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details, block
     kind = int(P[P_KIND])
     n_contact = int(P[P_N_CONTACT])
     C = P[N_FIXED : N_FIXED + n_contact]
-    LP = P[N_FIXED + n_contact :]
+    LP = P[N_FIXED + n_contact : N_FIXED + n_contact + int(P[P_N_LAW])]
     tol = P[P_TOL]
     max_iter = int(P[P_MAX_ITER])
     want = details.shape[0] > 0

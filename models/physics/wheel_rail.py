@@ -313,10 +313,10 @@ class BogieWheelRail:
         The wheel-rail geometry (default :func:`contact_model` of the parameter set).
     traction : TractionTorque, optional
         A torque on each wheelset's axle (:mod:`bogiesim.models.physics.traction`): each
-        wheelset's spin is then solved from its pitch balance (eq. TR1) at every force call, on
-        the plain paths (``fast`` is then False: the compiled kernels have no spin unknown), and
-        the force calls take the time ``t`` [s] of the torque table. None (default): the
-        prescribed spin ``v / r0``.
+        wheelset's spin is then solved from its pitch balance (eq. TR1) at every force call (on
+        straight track in the compiled kernel too, :mod:`bogiesim.models.physics.fast_traction`;
+        on a curved track on the plain paths: ``fast`` is then False), and the force calls take
+        the time ``t`` [s] of the torque table. None (default): the prescribed spin ``v / r0``.
     track : StraightTrack or SectionTrack, optional
         The track (:func:`bogiesim.models.physics.track.build_track`); None or a straight
         perfect one: today's straight-track paths. Otherwise the force calls take the bogie
@@ -377,8 +377,8 @@ class BogieWheelRail:
         #: traction)
         self.spin_offsets = [0.0] * len(self.wheelset_x)
         self.fast = numba_available() if fast is None else bool(fast)
-        if traction is not None:
-            self.fast = False  # the kernels have no spin unknown (docstring)
+        if traction is not None and self.curved:
+            self.fast = False  # the curved-track kernel has no spin unknown (docstring)
         if self.fast:
             from bogiesim.models.physics import fast_wheel_rail as _fast  # imports numba
 
@@ -387,7 +387,9 @@ class BogieWheelRail:
             )
             self._kernel_parameters = _fast.parameters(self)
             self._kernel_x = np.array(self.wheelset_x, dtype=float)
-            self._kernel_warm = np.full(len(self.wheelset_x), np.nan)
+            # the last roll of each wheelset, then (with traction) its last spin offset
+            self._kernel_warm = np.full(2 * len(self.wheelset_x), np.nan)
+            self._torque_slots = _fast.torque_slots(self._kernel_parameters)
             self._kernel_scratch = _fast.new_scratch()
             self._kernel_no_details = _fast.NO_DETAILS
             self._kernel_details = _fast.new_details(len(self.wheelset_x))
@@ -407,6 +409,14 @@ class BogieWheelRail:
                 else _fast.NO_TRACK
             )
         self._warm = [None] * len(self.wheelset_x)
+
+    @property
+    def kernel_spin_offsets(self) -> list:
+        """The compiled kernel's last spin offsets dOmega [rad/s] per wheelset (NaN before its
+        first call with a traction torque; the plain paths keep theirs in ``spin_offsets``)."""
+        if not self.fast:
+            return [math.nan] * len(self.wheelset_x)
+        return self._kernel_warm[len(self.wheelset_x) :].tolist()
 
     @property
     def creep_law(self) -> str:
@@ -434,6 +444,7 @@ class BogieWheelRail:
     @_warm.setter
     def _warm(self, value):
         self._warm_solutions = value
+        self.spin_offsets = [0.0] * len(self.wheelset_x)  # the traction spins' warm start too
         if self.fast:
             self._kernel_warm[:] = np.nan
 
@@ -468,6 +479,8 @@ class BogieWheelRail:
         ignored); ``t`` [s]: the time of the ``traction`` torque table (else ignored).
         """
         if self.fast:
+            if self.traction is not None:
+                self._kernel_parameters[self._torque_slots] = self.traction.at(t)
             Qy, Qpsi, status = self._kernel(
                 y,
                 psi,
@@ -805,6 +818,8 @@ class BogieWheelRail:
         """
         if self.fast:
             d = self._kernel_details
+            if self.traction is not None:
+                self._kernel_parameters[self._torque_slots] = self.traction.at(t)
             Qy, Qpsi, status = self._kernel(
                 y,
                 psi,

@@ -493,14 +493,17 @@ class ExudynBogie2DOF(ExudynRun):
             self._record_failure(STATUS_NONFINITE, "state became NaN or infinite")
             raise NonFiniteError(f"non-finite state y={y}, psi={psi}, dy={dy}, dpsi={dpsi}")
         try:
-            if self.curved:
-                s = self.distance(t)
+            s = self.distance(t) if self.curved else None
+            if self.traction is not None:  # the time of the torque table
                 Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, s, t)
+            elif self.curved:
+                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, s)
+            else:  # (a replaced wheel-rail model may take the state alone)
+                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi)
+            if self.curved:
                 Fy, Mz = self._track_loads(s)
                 Qy += Fy
                 Qpsi += Mz
-            else:
-                Qy, Qpsi = self.wheel_rail.generalized_forces(y, psi, dy, dpsi, None, t)
         except ContactSolverError as exc:  # or a torque beyond the adhesion limit (traction.py)
             self._record_failure(getattr(exc, "status", STATUS_CONTACT), str(exc))
             raise

@@ -201,6 +201,7 @@ class ReducedBogieModel:
                     cls = type(self)
                     if (
                         getattr(wr, "fast", False)
+                        and getattr(wr, "traction", None) is None  # the torque table needs t
                         and hasattr(wr, "_kernel_parameters")
                         and type(wr).generalized_forces is _WHEEL_RAIL_FORCES
                         and all(

@@ -121,7 +121,7 @@ def test_non_finite_rates_give_the_python_paths_result():
 def test_warm_start_reset_resets_the_kernel():
     wr = BogieWheelRail(PSET, 50 / 3.6, "johnson_vermeulen", fast=True)
     wr.generalized_forces(0.004, 0.001, 0.0, 0.0)
-    assert np.all(np.isfinite(wr._kernel_warm))
+    assert np.all(np.isfinite(wr._kernel_warm[:2]))  # the rolls (then the traction spins)
     wr._warm = [None, None]  # as the multibody model resets it before a run
     assert np.all(np.isnan(wr._kernel_warm))
 

@@ -146,9 +146,8 @@ def test_zero_torque_is_free_rolling():
         assert abs(left.Tx * left.rolling_radius + right.Tx * right.rolling_radius) < 10.0
 
 
-def test_plain_paths_agree_and_the_kernel_is_off():
+def test_the_two_plain_paths_agree():
     wr = BogieWheelRail(PSET, V, "johnson_vermeulen", traction=TractionTorque([2.0e4, 1.0e4]))
-    assert wr.fast is False
     Q = wr.generalized_forces_python(0.002, 0.0005, 0.01, -0.002)
     ev = wr.evaluate_python(0.002, 0.0005, 0.01, -0.002)
     assert (ev.Qy, ev.Qpsi) == pytest.approx(Q, rel=1e-10)  # the two plain paths' algebra
@@ -244,3 +243,44 @@ def test_bad_tables_are_refused(kwargs, problem):
 def test_wheelset_count_must_match():
     with pytest.raises(ValueError, match="3 torques for 2 wheelsets"):
         BogieWheelRail(PSET, V, "linear", traction=TractionTorque([1.0, 2.0, 3.0]))
+
+
+# -- the compiled kernel (models/physics/fast_traction.py) ---------------------------------------
+
+STATES = [(0.0, 0.0, 0.0, 0.0), (0.002, 0.0005, 0.01, -0.002), (-0.004, -0.001, -0.02, 0.003)]
+
+
+@pytest.mark.parametrize("law", creep_laws.NAMES)
+@pytest.mark.parametrize("torques", [(2.0e4, 1.0e4), (-3.0e4, 0.0)])
+def test_kernel_agrees_with_the_plain_path(law, torques):
+    fast = BogieWheelRail(PSET, V, law, traction=TractionTorque(torques))
+    plain = BogieWheelRail(PSET, V, law, fast=False, traction=TractionTorque(torques))
+    assert fast.fast
+    for state in STATES:
+        Qf = fast.generalized_forces(*state)
+        Qp = plain.generalized_forces(*state)
+        # 1e-9: both solve TR1 to 1e-14 of the spin with the same Brent's method, from
+        # different warm starts; the kernels' own agreement without traction is 1e-10
+        assert Qf == pytest.approx(Qp, rel=1e-9, abs=1e-6)
+        assert fast.kernel_spin_offsets == pytest.approx(plain.spin_offsets, rel=1e-9, abs=1e-12)
+        ev_f = fast.evaluate(*state)
+        ev_p = plain.evaluate(*state)
+        for wf, wp in zip(ev_f.wheels, ev_p.wheels):
+            assert (wf.Tx, wf.Ty, wf.Mz) == pytest.approx((wp.Tx, wp.Ty, wp.Mz), rel=1e-9, abs=1e-6)
+
+
+def test_kernel_hands_the_adhesion_limit_to_the_plain_path():
+    # the kernel reports a status; the plain path then raises with its message
+    wr = BogieWheelRail(PSET, V, "johnson_vermeulen", traction=TractionTorque([6.0e4, 0.0]))
+    assert wr.fast
+    with pytest.raises(AdhesionLimitError, match="wheelset 1"):
+        wr.generalized_forces(0.0, 0.0, 0.0, 0.0)
+
+
+def test_kernel_reads_the_torque_table_at_the_call_time():
+    tt = TractionTorque([1.0e4, 1.0e4], time=[0.0, 1.0], factor=[0.0, 2.0])
+    fast = BogieWheelRail(PSET, V, "polach", traction=tt)
+    const = BogieWheelRail(PSET, V, "polach", traction=TractionTorque([1.0e4, 1.0e4]))
+    ev = fast.evaluate(0.001, 0.0, 0.0, 0.0, None, 0.5)  # factor 1: the constant torque's
+    ev_c = const.evaluate(0.001, 0.0, 0.0, 0.0)
+    assert ev.wheels[0].Tx == pytest.approx(ev_c.wheels[0].Tx, rel=1e-9)
