@@ -521,3 +521,12 @@ def test_one_parameter_campaign_matches_the_file_with_one_list(tmp_path):
         cio.one_parameter_campaign(load_scenario(SCENARIO), "conicty", [0.05], from_file.compute)
     with pytest.raises(InputError, match="zero points"):
         cio.one_parameter_campaign(load_scenario(SCENARIO), "conicity", [], from_file.compute)
+
+
+def test_a_traction_base_scenario_takes_time_runs_only(tmp_path):
+    # the critical speeds work about pure rolling (docs/creep.md, "Traction and braking")
+    traction = ROOT / "scenarios" / "traction_wet_rail.yaml"
+    text = SMALLEST.replace("BASE", str(traction))
+    _refused(tmp_path, text, "compute", "'linear critical speed'", "traction: block", "time run")
+    c = _load(tmp_path, text.replace("compute: linear critical speed", "compute: time run"))
+    assert c.compute.name == "time run"
