@@ -10,7 +10,8 @@ The traction path solves each wheelset's spin from its pitch balance at every fo
 centred state (a slowly moving state, as in a run, so that the warm start works as it does
 there). Runs: ``scenarios/traction_wet_rail.yaml`` (Polach wet, 24 kN m) at 100 km/h, 20 s, the
 scenario's fixed first step (no accuracy check), by ``registry.get(model).run``, against the same
-scenario without the block. Medians after one warm-up; the load average is printed.
+scenario without the block; and with the torque held from the start (no table: the reduced
+model's compiled integrator then runs). Medians after one warm-up; the load average is printed.
 """
 
 from __future__ import annotations
@@ -56,12 +57,17 @@ def force_call_us(law: str, traction: bool, fast: bool, calls: int) -> float:
     return (time.perf_counter() - start) / calls * 1e6
 
 
-def run_s(model: str, traction: bool, repeats: int) -> float:
+def run_s(model: str, traction: bool, repeats: int, constant: bool = False) -> float:
+    """Median wall time [s] of the 20 s run (``constant``: the torque held from the start, no
+    table)."""
     scenario = load_scenario(SCENARIO)
     integ = dataclasses.replace(scenario.integrator, accuracy=None)
     scenario = dataclasses.replace(scenario, integrator=integ, model=model)
     if not traction:
         scenario = dataclasses.replace(scenario, traction=None)
+    elif constant:
+        block = dataclasses.replace(scenario.traction, time=None, factor=None)
+        scenario = dataclasses.replace(scenario, traction=block)
     pset = scenario.load_parameters()
     variant = registry.get(model)
     times = []
@@ -90,6 +96,8 @@ def main(argv=None) -> int:
     for model in ("reduced", "exudyn_2dof"):
         a, b = run_s(model, False, repeats), run_s(model, True, repeats)
         print(f"| {model} | {a:.2f} | {b:.2f} | {b / a:.1f} x |")
+        c = run_s(model, True, repeats, constant=True)
+        print(f"| {model}, constant torque | {a:.2f} | {c:.2f} | {c / a:.1f} x |")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     return 0
 

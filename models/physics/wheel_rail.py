@@ -390,6 +390,8 @@ class BogieWheelRail:
             # the last roll of each wheelset, then (with traction) its last spin offset
             self._kernel_warm = np.full(2 * len(self.wheelset_x), np.nan)
             self._torque_slots = _fast.torque_slots(self._kernel_parameters)
+            if traction is not None:  # a constant torque stays in P (the fused kernels read it)
+                self._kernel_parameters[self._torque_slots] = traction.at(0.0)
             self._kernel_scratch = _fast.new_scratch()
             self._kernel_no_details = _fast.NO_DETAILS
             self._kernel_details = _fast.new_details(len(self.wheelset_x))

@@ -201,7 +201,9 @@ class ReducedBogieModel:
                     cls = type(self)
                     if (
                         getattr(wr, "fast", False)
-                        and getattr(wr, "traction", None) is None  # the torque table needs t
+                        # a torque table needs t, which the fused kernel does not have (a
+                        # constant torque sits in the wheel-rail kernel's parameters)
+                        and getattr(getattr(wr, "traction", None), "time", None) is None
                         and hasattr(wr, "_kernel_parameters")
                         and type(wr).generalized_forces is _WHEEL_RAIL_FORCES
                         and all(

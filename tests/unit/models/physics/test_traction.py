@@ -12,12 +12,14 @@ from bogiesim.contact_user import creep_laws
 from bogiesim.contact_user.polach import polach_parameter_set
 from bogiesim.models.io.parameters import load_parameter_set
 from bogiesim.models.io.results import STATUS_ADHESION
+from bogiesim.models.io.scenario import InitialValues
 from bogiesim.models.physics.traction import (
     AdhesionLimitError,
     TractionTorque,
     solve_spin_offset,
 )
 from bogiesim.models.physics.wheel_rail import BogieWheelRail
+from bogiesim.models.variants.reduced import ReducedBogieModel
 
 PSET = load_parameter_set("paper_locomotive_bogie")
 V = 200 / 3.6
@@ -284,3 +286,25 @@ def test_kernel_reads_the_torque_table_at_the_call_time():
     ev = fast.evaluate(0.001, 0.0, 0.0, 0.0, None, 0.5)  # factor 1: the constant torque's
     ev_c = const.evaluate(0.001, 0.0, 0.0, 0.0)
     assert ev.wheels[0].Tx == pytest.approx(ev_c.wheels[0].Tx, rel=1e-9)
+
+
+@pytest.mark.slow  # two 2 s runs, about 1 s
+def test_reduced_model_with_a_constant_torque_keeps_its_compiled_integrator():
+    # a constant torque sits in the kernel's parameters, so the fused right-hand side and the
+    # compiled Radau run; against scipy's Radau on the plain forces
+    x0 = InitialValues(0.005, 0.0, 0.0, 0.0)
+    runs = {}
+    for fast in (None, False):
+        model = ReducedBogieModel(
+            PSET,
+            100 / 3.6,
+            "suspended",
+            "polach",
+            fast=fast,
+            traction=TractionTorque([2.0e4, 1.0e4]),
+        )
+        runs[fast] = model.simulate(x0, 2.0, 0.01, 1e-8, 1e-10, math.inf)
+    assert runs[None].stats["integrator"] == "compiled Radau IIA"
+    assert runs[False].stats["integrator"] == "scipy Radau"
+    # 1e-8 m: two Radau integrators at rtol 1e-8, atol 1e-10 on the same forces
+    assert np.max(np.abs(runs[None].y - runs[False].y)) < 1e-8
