@@ -11,8 +11,8 @@ Without ``time [s]`` the torque is constant. Each wheelset's spin is then solved
 balance instead of the prescribed ``v / r0`` (:mod:`bogiesim.models.physics.traction`,
 docs/creep.md), the longitudinal creepages and forces follow, and the CSV's ``Tx/N [-]`` columns
 give the adhesion coefficient each wheel uses. A torque beyond the adhesion limit ends the run
-with the status ``adhesion_limit``. The reduced and exudyn_2dof models take the block; the
-multibody model and the linear analyses (which linearise about pure rolling) refuse it.
+with the status ``adhesion_limit``. Every model variant takes the block (one torque per wheelset
+of its vehicle); the linear analyses, which linearise about pure rolling, refuse it.
 """
 
 from __future__ import annotations

@@ -67,6 +67,7 @@ from bogiesim.contact_user.normal_contact import (
     wheel_gap,
 )
 from bogiesim.models.io.parameters import ParameterSet
+from bogiesim.models.physics.traction import solve_spin_offset
 from bogiesim.models.physics.wheel_rail import check_speed, creep_constants, numba_available
 
 __all__ = ["WheelsetRailForces", "WHEEL_OUTPUTS"]
@@ -155,6 +156,8 @@ class WheelsetRailForces:
         self.normal_stiffness = hertz_normal_stiffness(self.hertz)
         self.normal_damping = float(normal_damping)
         self.evaluations = 0
+        #: the last spin offset dOmega [rad/s] of a call with a torque (its warm start)
+        self.spin_offset = 0.0
         self.fast = numba_available() if fast is None else bool(fast)
         if self.fast:
             from bogiesim.models.physics import (
@@ -186,7 +189,7 @@ class WheelsetRailForces:
                 return Q
         return None
 
-    def generalized_forces(self, q, q_t, details: bool = False, track=None):
+    def generalized_forces(self, q, q_t, details: bool = False, track=None, torque=None):
         """Generalized forces ``[Fx, Fy, Fz, Q_rx, Q_ry, Q_rz]`` of both wheels on the node.
 
         With ``fast`` (the default when numba is installed) and without ``details``, the
@@ -194,13 +197,15 @@ class WheelsetRailForces:
         failure of the kernel is handed to :meth:`generalized_forces_python`, the plain path,
         whose parameters, results and exceptions these are.
         """
-        if not details:
+        if not details and torque is None:  # (the kernel has no spin unknown)
             Q = self.fast_forces(q, q_t, track)
             if Q is not None:
                 return list(Q)
-        return self.generalized_forces_python(q, q_t, details, track)
+        return self.generalized_forces_python(q, q_t, details, track, torque)
 
-    def generalized_forces_python(self, q, q_t, details: bool = False, track=None):
+    def generalized_forces_python(
+        self, q, q_t, details: bool = False, track=None, torque: float | None = None
+    ):
         """Generalized forces ``[Fx, Fy, Fz, Q_rx, Q_ry, Q_rz]``: the plain Python path.
 
         Parameters
@@ -212,12 +217,18 @@ class WheelsetRailForces:
             Also return the per-wheel quantities (:data:`WHEEL_OUTPUTS`, left then right).
         track : sequence of 7 floats, optional
             The track under the wheelset (module docstring); None: straight perfect track.
+        torque : float, optional
+            A torque on the axle [N m] (positive: traction): the spin is then ``v / r + dOmega``
+            with the spin offset of the pitch balance (models/physics/traction.py, eq. TR1),
+            solved from :attr:`spin_offset`; None: the prescribed spin.
 
         Raises
         ------
         ContactSolverError
             The wheelset's yaw is outside the contact model's range, the cone-line tangency does
             not exist or a contact point leaves the tread (ASSUMPTION A13).
+        AdhesionLimitError
+            The torque exceeds the adhesion limit (a ContactSolverError).
         """
         self.evaluations += 1
         y, z, rx, ry, rz = q[1], q[2], q[3], q[4], q[5]
@@ -265,6 +276,7 @@ class WheelsetRailForces:
         Fx = Fy = Fz = 0.0
         Mx = My = Mz_ = 0.0
         out: list = []
+        sides = []
         for side in (1, -1):
             try:
                 w = wheel_gap(y, z, roll, yaw, geometry, side)
@@ -275,13 +287,20 @@ class WheelsetRailForces:
                     f"wheelset contact: contact leaves the tread (u1 = {w.u1:.4g} m, limit "
                     f"{width:g} m; y={y:.6g} m, roll={roll:.6g} rad, yaw={yaw:.6g} rad)"
                 )
+            sides.append((side, w))
+        # the axle in the rails' frame (the spin's direction there)
+        ex, ey, ez = ax, ca_r * ay + sa_r * az, ca_r * az - sa_r * ay
+
+        def wheel(side, w, d):
+            """One wheel's (N, delta, Tx, Ty, Mz, g1, g2, g6, lever, n) at the spin offset d."""
             ny, nz = w.ny, w.nz
             # lever p - c from the centre to the contact point (on the rail line, z = 0)
             rx_, ry_, rz_ = w.px, w.py - y, -cz_
+            ox, oy, oz = wx + d * ex, wy + d * ey, wz + d * ez
             # slip velocity of the wheel's material point v_c + omega x r
-            sxv = vcx + wy * rz_ - wz * ry_
-            syv = vcy + wz * rx_ - wx * rz_
-            szv = vcz + wx * ry_ - wy * rx_
+            sxv = vcx + oy * rz_ - oz * ry_
+            syv = vcy + oz * rx_ - ox * rz_
+            szv = vcz + ox * ry_ - oy * rx_
             delta = -w.normal_gap
             # relative to the rails' surface (eq. M3)
             delta_rate = -(
@@ -291,7 +310,7 @@ class WheelsetRailForces:
             N = hertz_normal_force(delta, cH, dN, delta_rate)
             g1 = sxv / v
             g2 = (syv * nz - szv * ny) / v  # t2 = n x t1 = [0, nz, -ny]
-            g6 = (wy * ny + wz * nz) / v
+            g6 = (oy * ny + oz * nz) / v
             if N > 0.0:
                 a, b = self.hertz.semi_axes(N)
                 Tx, Ty, Mz = self.law.forces(
@@ -299,6 +318,30 @@ class WheelsetRailForces:
                 )
             else:  # the wheel has lifted: no contact patch, no creep force
                 Tx = Ty = Mz = 0.0
+            return N, delta, Tx, Ty, Mz, g1, g2, g6, (rx_, ry_, rz_), (ny, nz)
+
+        d_spin = 0.0
+        if torque is not None:  # the spin from the pitch balance (traction.py, eq. TR1)
+
+            def moment(d):
+                m = 0.0
+                for side, w in sides:
+                    N, _, Tx, Ty, Mz, *_, (rx_, ry_, rz_), (ny, nz) = wheel(side, w, d)
+                    fx, fy, fz = Tx, nz * Ty + ny * N, -ny * Ty + nz * N
+                    m += (
+                        ex * (ry_ * fz - rz_ * fy)
+                        + ey * (rz_ * fx - rx_ * fz)
+                        + ez * (rx_ * fy - ry_ * fx)
+                        + (ey * ny + ez * nz) * Mz
+                    )
+                return m
+
+            d_spin = solve_spin_offset(moment, float(torque), self.spin, self.spin_offset)
+            self.spin_offset = d_spin
+            # the design-frame omega of the gyroscopic moment includes the spin offset
+            wxd, wyd, wzd = wxd + d_spin * ax, wyd + d_spin * ay, wzd + d_spin * az
+        for side, w in sides:
+            N, delta, Tx, Ty, Mz, g1, g2, g6, (rx_, ry_, rz_), (ny, nz) = wheel(side, w, d_spin)
             fx = Tx
             fy = nz * Ty + ny * N
             fz = -ny * Ty + nz * N
@@ -331,11 +374,11 @@ class WheelsetRailForces:
             return Q, out, (roll, yaw)
         return Q
 
-    def evaluate(self, q, q_t, track=None):
+    def evaluate(self, q, q_t, track=None, torque=None):
         """Per-wheel quantities at one state: ``(Q, [left, right], (roll, yaw))``.
 
         Each wheel is a tuple in the order of :data:`WHEEL_OUTPUTS`: normal force [N],
         penetration [m], Tx, Ty [N], Mz [N m], gamma1, gamma2 [-], gamma6 [1/m], contact angle
         [rad], rolling radius [m].
         """
-        return self.generalized_forces_python(q, q_t, details=True, track=track)
+        return self.generalized_forces_python(q, q_t, details=True, track=track, torque=torque)

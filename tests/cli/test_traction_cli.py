@@ -96,11 +96,14 @@ def test_commands_about_pure_rolling_refuse_the_block(tmp_path, capsys, command)
     assert not (tmp_path / "o").exists()
 
 
-def test_multibody_refuses_the_block(tmp_path, capsys):
-    path = _scenario(tmp_path, model="multibody")
+def test_multibody_wants_one_torque_per_wheelset_of_its_vehicle(tmp_path, capsys):
+    data = yaml.safe_load((ROOT / "scenarios" / "multibody_full_vehicle.yaml").read_text())
+    data["traction"] = {"torque [N m]": [1000, 1000]}  # the full vehicle has four wheelsets
+    path = tmp_path / "full.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
     assert _run(path, tmp_path / "o") == 2
     err = capsys.readouterr().err
-    assert "traction" in err and "prescribed spin" in err
+    assert "traction.torque [N m]" in err and "one torque per wheelset (4" in err
     assert not (tmp_path / "o").exists()
 
 

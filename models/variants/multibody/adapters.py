@@ -43,18 +43,25 @@ class UserFunctionAdapters:
                 self._record_failure(STATUS_CONTACT, str(exc))
                 raise
         # the compiled kernel (bogiesim.models.physics.fast_multibody_contact): its forces are finite and its state
-        # was finite; on any status (or without it) the plain path with the checks below
-        Q = forces.fast_forces(q, q_t) if track is None else forces.fast_forces(q, q_t, track)
+        # was finite; on any status (or without it) the plain path with the checks below; with
+        # a traction torque the plain path (the kernel has no spin unknown)
+        torque = None if self.traction is None else self.traction.at(t)[i]
+        if torque is not None:
+            Q = None
+        else:
+            Q = forces.fast_forces(q, q_t) if track is None else forces.fast_forces(q, q_t, track)
         if Q is None:
             self._check_finite(list(q) + list(q_t), "state")
             try:
+                # the torque only with traction (a replaced force model takes q, q_t, track)
+                extra = {} if torque is None else {"torque": torque}
                 Q = (
-                    forces.generalized_forces_python(q, q_t)
+                    forces.generalized_forces_python(q, q_t, **extra)
                     if track is None
-                    else forces.generalized_forces_python(q, q_t, track=track)
+                    else forces.generalized_forces_python(q, q_t, track=track, **extra)
                 )
-            except ContactSolverError as exc:
-                self._record_failure(STATUS_CONTACT, str(exc))
+            except ContactSolverError as exc:  # or a torque beyond the adhesion limit
+                self._record_failure(getattr(exc, "status", STATUS_CONTACT), str(exc))
                 raise
             self._check_finite(Q, "wheel-rail forces")
         if self.curved:  # the wheelset's own inertial loads in its frame (eq. T1)
@@ -102,8 +109,9 @@ class UserFunctionAdapters:
         try:
             if self.curved:
                 x_b = self.layouts[i].x
+                times = () if self.traction is None else (t,)  # the torque table's time
                 Qy, Qpsi = self._rigid_wheel_rail[i].generalized_forces(
-                    y, psi, dy, dpsi, self.vehicle_track.distance(t, x_b)
+                    y, psi, dy, dpsi, self.vehicle_track.distance(t, x_b), *times
                 )
                 # the rigid bogie's inertial loads (frame and wheelsets; with the car body
                 # fixed, its share too: docs/track.md eq. T1)
@@ -113,9 +121,10 @@ class UserFunctionAdapters:
                 Qy += Fy
                 Qpsi += Mz
             else:
-                Qy, Qpsi = self._rigid_wheel_rail[i].generalized_forces(y, psi, dy, dpsi)
-        except (ContactSolverError, ValueError) as exc:
-            self._record_failure(STATUS_CONTACT, str(exc))
+                times = () if self.traction is None else (None, t)
+                Qy, Qpsi = self._rigid_wheel_rail[i].generalized_forces(y, psi, dy, dpsi, *times)
+        except (ContactSolverError, ValueError) as exc:  # or the adhesion limit (traction.py)
+            self._record_failure(getattr(exc, "status", STATUS_CONTACT), str(exc))
             raise
         self._check_finite((Qy, Qpsi), "wheel-rail forces")
         return Qy, Qpsi

@@ -26,6 +26,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 
 from bogiesim.contact_user.normal_contact import hertz_penetration
 from bogiesim.models.physics.multibody_contact import WheelsetRailForces
+from bogiesim.models.physics.traction import TractionTorque
 from bogiesim.models.physics.wheel_rail import BogieWheelRail
 from bogiesim.models.variants.exudyn_common import (
     PSI_INDEX,
@@ -141,6 +142,9 @@ class MultibodyBuilder:
                 self._add_wheelset(layout, frame, x_ws, gravity)
             if not self.flexible:
                 self._add_rigid_wheel_rail(layout, frame["nodeNumber"])
+
+        if self.traction is not None:
+            self._add_motor_reactions()
 
         # secondary suspension: car body to each frame; with one bogie and a moving car body the
         # rear bogie's (mirrored) elements hold the car body's rear end to the track
@@ -395,9 +399,44 @@ class MultibodyBuilder:
             )
         )
 
-    def _new_bogie_wheel_rail(self, pset):
+    def _add_motor_reactions(self):
+        """The motors' reaction on each bogie frame: minus the torques of its wheelsets about the
+        axle direction (the frame's y; models/physics/traction.py). The wheelsets' own pitch is
+        locked; their spin follows from the pitch balance in the contact forces."""
+        self._motor_functions = []
+        for b, frame_body in enumerate(self.frame_bodies):
+            members = [i for i, k in enumerate(self.wheelset_bogie) if k == b]
+            marker = self.mbs.AddMarker(
+                MarkerBodyRigid(bodyNumber=frame_body, localPosition=[0.0, 0.0, 0.0])
+            )
+
+            def reaction(mbs, t, load, members=members):
+                torques = self.traction.at(t)
+                return [0.0, -sum(torques[i] for i in members), 0.0]
+
+            self._motor_functions.append(reaction)  # alive with mbs
+            self.mbs.AddLoad(
+                LoadTorqueVector(
+                    markerNumber=marker,
+                    loadVector=[0.0, 0.0, 0.0],
+                    bodyFixed=True,
+                    loadVectorUserFunction=reaction,
+                )
+            )
+
+    def _new_bogie_wheel_rail(self, pset, bogie: int):
         """The paper's wheel-rail forces of one rigid bogie (fresh warm start), on the track
-        when it is curved (the bogie's s from :meth:`bogie_distance`)."""
+        when it is curved (the bogie's s from :meth:`bogie_distance`); with the vehicle's
+        traction torques, those of the bogie's two wheelsets (``bogie``: 0-based), in the order
+        of the parameter set's ``wheelset_x`` (mirrored for the rear bogie)."""
+        traction = None
+        if self.traction is not None:
+            xs = pset.bogie.wheelset_x
+            rank = sorted(range(len(xs)), key=lambda i: -xs[i])  # front to rear
+            torque = [0.0] * len(xs)
+            for r, i in enumerate(rank):
+                torque[i] = self.traction.torque[2 * bogie + r]
+            traction = TractionTorque(torque, self.traction.time, self.traction.factor)
         return BogieWheelRail(
             pset,
             self.speed,
@@ -405,6 +444,7 @@ class MultibodyBuilder:
             fast=self.fast,
             contact=self.contact,
             track=self.track if self.curved else None,
+            traction=traction,
         )
 
     def _add_rigid_wheel_rail(self, layout, frame_node):
@@ -415,7 +455,7 @@ class MultibodyBuilder:
                 pset.bogie, wheelset_x=tuple(-x for x in pset.bogie.wheelset_x)
             )
             pset = dataclasses.replace(pset, bogie=bogie)
-        wr = self._new_bogie_wheel_rail(pset)
+        wr = self._new_bogie_wheel_rail(pset, layout.index - 1)
         self._rigid_wheel_rail.append(wr)
         self._rigid_psets.append(pset)
         i = len(self._rigid_wheel_rail) - 1

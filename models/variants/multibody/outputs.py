@@ -47,7 +47,8 @@ class OutputTables:
                     if self.curved
                     else None
                 )
-                _, lr, (roll, yaw) = self._ws_forces[i].evaluate(q[k], q_t[k], track)
+                torque = None if self.traction is None else self.traction.at(t)[i]
+                _, lr, (roll, yaw) = self._ws_forces[i].evaluate(q[k], q_t[k], track, torque)
                 wheels.append(tuple(lr))
                 # on a curved track: lateral and vertical relative to the rails under it
                 y, z = float(q[k][1]), float(q[k][2])
@@ -58,7 +59,7 @@ class OutputTables:
         for b, wr in enumerate(self._rigid_wheel_rail):
             q, q_t = self.samples[f"frame{b + 1}"]
             s = self.vehicle_track.distance(t, self.layouts[b].x) if self.curved else None
-            ev = wr.evaluate(q[k][_Y], q[k][_PSI], q_t[k][_Y], q_t[k][_PSI], s)
+            ev = wr.evaluate(q[k][_Y], q[k][_PSI], q_t[k][_Y], q_t[k][_PSI], s, t)
             per_ws = []
             for i, x_rel in enumerate(wr.wheelset_x):
                 pair = tuple(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from bogiesim.models.variants.base import RunResult, Table, check_track
+from bogiesim.models.variants.base import RunResult, Table, check_track, check_traction
 from bogiesim.models.variants.multibody.common import multibody_options
 from bogiesim.models.variants.multibody.vehicle import (
     MultibodyVehicle,
@@ -48,12 +48,9 @@ class MultibodyVariant:
                 "forces from the paper's static split); remove it or use 'wheelsets: "
                 "flexible'",
             )
-        if getattr(scenario, "traction", None) is not None:
-            return (
-                "traction",
-                "the multibody model keeps the prescribed spin v / r0 (its wheelsets' pitch is "
-                "locked); run the block with model: reduced or exudyn_2dof",
-            )
+        problem = check_traction(scenario, 2 * options.bogies)
+        if problem:
+            return problem
         problem = check_track(scenario, _wheelset_positions(scenario, pset))
         if problem:
             return problem

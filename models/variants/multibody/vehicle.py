@@ -64,6 +64,7 @@ from bogiesim.models.variants.base import (
     end_of_track_message,
     scenario_contact,
     scenario_track,
+    scenario_traction,
     track_window,
 )
 from bogiesim.models.variants.exudyn_common import (
@@ -164,6 +165,7 @@ class MultibodyVehicle(
         start: float | None = None,
         contact=None,
         maxwell_states: bool = True,
+        traction=None,
     ):
         # the arguments, for the twin with pure dampers that the linearization of a model with
         # Maxwell dampers builds (ModalAnalysis._linearized)
@@ -191,6 +193,12 @@ class MultibodyVehicle(
         self.suspension = suspension
         self.creep_law = creep_law
         self.options = options
+        #: torques on the wheelsets' axles, front to rear (models/physics/traction.py); None:
+        #: the prescribed spin
+        self.traction = traction
+        n_ws = 2 * options.bogies
+        if traction is not None and traction.n_wheelsets != n_ws:
+            raise ValueError(f"traction: {traction.n_wheelsets} torques for {n_ws} wheelsets")
         self.step_size = float(step_size)
         self.spectral_radius = float(spectral_radius)
         self.newton_relative_tolerance = float(newton_relative_tolerance)
@@ -276,6 +284,7 @@ class MultibodyVehicle(
             integ.spectral_radius,
             track=track,
             contact=contact,
+            traction=scenario_traction(scenario),
         )
 
     def car_body_lateral_acceleration(self) -> float | None:
@@ -391,7 +400,11 @@ class MultibodyVehicle(
         (flange clearance passed by any wheelset, contact, solver, non-finite state).
         """
         # fresh contact-solver warm starts, as bogiesim.models.variants.exudyn_2dof
-        self._rigid_wheel_rail = [self._new_bogie_wheel_rail(p) for p in self._rigid_psets]
+        self._rigid_wheel_rail = [
+            self._new_bogie_wheel_rail(p, b) for b, p in enumerate(self._rigid_psets)
+        ]
+        for forces in self._ws_forces:
+            forces.spin_offset = 0.0  # the traction spins' warm start too
         self.set_initial_values(initial, rear_initial)
         settings = self.simulation_settings(end_time, sample_period)
         self._start_run(
