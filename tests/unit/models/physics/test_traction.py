@@ -13,6 +13,7 @@ from bogiesim.contact_user.polach import polach_parameter_set
 from bogiesim.models.io.parameters import load_parameter_set
 from bogiesim.models.io.results import STATUS_ADHESION
 from bogiesim.models.io.scenario import InitialValues
+from bogiesim.models.physics import track as tk
 from bogiesim.models.physics.traction import (
     AdhesionLimitError,
     TractionTorque,
@@ -308,3 +309,34 @@ def test_reduced_model_with_a_constant_torque_keeps_its_compiled_integrator():
     assert runs[False].stats["integrator"] == "scipy Radau"
     # 1e-8 m: two Radau integrators at rtol 1e-8, atol 1e-10 on the same forces
     assert np.max(np.abs(runs[None].y - runs[False].y)) < 1e-8
+
+
+def test_curved_track_traction_runs_the_plain_paths_which_agree():
+    # the curved-track kernel has no spin unknown: fast is off, and the two plain paths (floats
+    # and vectors) give the same forces, the wheelsets' Tx r the torque
+
+    track = tk.SectionTrack(
+        [
+            tk.straight(50.0),
+            tk.transition(60.0),
+            tk.curve(200.0, 600.0, 0.1, "left"),
+            tk.transition(60.0),
+            tk.straight(50.0),
+        ]
+    )
+    wr = BogieWheelRail(
+        PSET, V, "johnson_vermeulen", track=track, traction=TractionTorque([1.5e4, -1.0e4])
+    )
+    assert not wr.fast
+    s = 200.0  # in the curve
+    Q = wr.generalized_forces(0.004, 0.002, 0.0, 0.0, s)
+    ev = wr.evaluate_python(0.004, 0.002, 0.0, 0.0, s)
+    assert (ev.Qy, ev.Qpsi) == pytest.approx(Q, rel=1e-9)  # the two algebras, one solve each
+    for i, T in ((0, 1.5e4), (2, -1.0e4)):
+        left, right = ev.wheels[i], ev.wheels[i + 1]
+        moment = left.Tx * left.rolling_radius + right.Tx * right.rolling_radius
+        # besides the 10 N m above: a wheelset yawed by psi_r against its rails turns its axle,
+        # so that the curving's lateral creep forces Ty get the lever r0 sin(psi_r) about it
+        # (1.1: the estimate leaves out the contact angle's cosine and the rolling radii)
+        lateral = (abs(left.Ty) + abs(right.Ty)) * wr.r0 * abs(math.sin(ev.wheelset_yaw[i // 2]))
+        assert moment == pytest.approx(T, abs=10.0 + 1.1 * lateral)
