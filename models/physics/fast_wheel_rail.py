@@ -22,7 +22,7 @@ documented exception (or returns the same non-finite numbers). Tests check both 
 Traction (models/physics/traction.py): with torque slots in ``P`` each wheelset's spin offset
 is solved from its pitch balance before its patches' forces (:func:`wheelset_spin_offset`, by
 :mod:`bogiesim.models.physics.fast_traction`), its warm start in ``warm[n + i]``; the
-straight-track kernel only.
+straight- and curved-track kernels alike.
 
 Parameter vector ``P`` (:func:`parameters`): see the ``P_*`` indices below.
 """
@@ -912,7 +912,11 @@ def bogie_track_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details, block
     kind = int(P[P_KIND])
     n_contact = int(P[P_N_CONTACT])
     C = P[N_FIXED : N_FIXED + n_contact]
-    LP = P[N_FIXED + n_contact : N_FIXED + n_contact + int(P[P_N_LAW])]
+    n_law = int(P[P_N_LAW])
+    LP = P[N_FIXED + n_contact : N_FIXED + n_contact + n_law]
+    n_torque = int(P[P_N_TORQUE])
+    torques = N_FIXED + n_contact + n_law
+    n_ws = xs.shape[0]
     tol = P[P_TOL]
     max_iter = int(P[P_MAX_ITER])
     want = details.shape[0] > 0
@@ -925,7 +929,7 @@ def bogie_track_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details, block
     transfer = block[K_TRANSFER]
     Qy = 0.0
     Qpsi = 0.0
-    for i in range(xs.shape[0]):
+    for i in range(n_ws):
         x_i = xs[i]
         g = o_work + W_GEOM + i * N_GEOM
         dth = block[g + G_DTHETA]
@@ -956,9 +960,37 @@ def bogie_track_forces_kernel(y, psi, dy, dpsi, P, xs, warm, out, details, block
         vcx = cth * vxs + sth * vys
         vcy = -sth * vxs + cth * vys
         vcz = dz
-        wx = dphi * cpr - spin * spr * cphi
-        wy = dphi * spr + spin * cpr * cphi
-        wz = dpsi + Omega + spin * sphi
+        spin_i = spin
+        if n_torque > 0:  # the spin from the pitch balance (models/physics/traction.py, TR1)
+            d_spin, st = wheelset_spin_offset(
+                P[torques + i],
+                warm[n_ws + i],
+                spin,
+                v,
+                law,
+                G,
+                friction,
+                LP,
+                out,
+                y_r,
+                cz,
+                vcx,
+                vcy,
+                vcz,
+                dphi * cpr,
+                dphi * spr,
+                dpsi + Omega,
+                -spr * cphi,
+                cpr * cphi,
+                sphi,
+            )
+            if st != OK:
+                return 0.0, 0.0, st
+            warm[n_ws + i] = d_spin
+            spin_i = spin + d_spin
+        wx = dphi * cpr - spin_i * spr * cphi
+        wy = dphi * spr + spin_i * cpr * cphi
+        wz = dpsi + Omega + spin_i * sphi
         a_q = v * v * block[g + G_KAPPA] * math.cos(block[g + G_PHI]) - g_acc * math.sin(
             block[g + G_PHI]
         )

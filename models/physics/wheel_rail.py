@@ -313,10 +313,10 @@ class BogieWheelRail:
         The wheel-rail geometry (default :func:`contact_model` of the parameter set).
     traction : TractionTorque, optional
         A torque on each wheelset's axle (:mod:`bogiesim.models.physics.traction`): each
-        wheelset's spin is then solved from its pitch balance (eq. TR1) at every force call (on
-        straight track in the compiled kernel too, :mod:`bogiesim.models.physics.fast_traction`;
-        on a curved track on the plain paths: ``fast`` is then False), and the force calls take
-        the time ``t`` [s] of the torque table. None (default): the prescribed spin ``v / r0``.
+        wheelset's spin is then solved from its pitch balance (eq. TR1) at every force call (in
+        the compiled kernels too, :mod:`bogiesim.models.physics.fast_traction`), and the force
+        calls take the time ``t`` [s] of the torque table. None (default): the prescribed spin
+        ``v / r0``.
     track : StraightTrack or SectionTrack, optional
         The track (:func:`bogiesim.models.physics.track.build_track`); None or a straight
         perfect one: today's straight-track paths. Otherwise the force calls take the bogie
@@ -377,8 +377,6 @@ class BogieWheelRail:
         #: traction)
         self.spin_offsets = [0.0] * len(self.wheelset_x)
         self.fast = numba_available() if fast is None else bool(fast)
-        if traction is not None and self.curved:
-            self.fast = False  # the curved-track kernel has no spin unknown (docstring)
         if self.fast:
             from bogiesim.models.physics import fast_wheel_rail as _fast  # imports numba
 

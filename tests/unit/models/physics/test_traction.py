@@ -311,10 +311,9 @@ def test_reduced_model_with_a_constant_torque_keeps_its_compiled_integrator():
     assert np.max(np.abs(runs[None].y - runs[False].y)) < 1e-8
 
 
-def test_curved_track_traction_runs_the_plain_paths_which_agree():
-    # the curved-track kernel has no spin unknown: fast is off, and the two plain paths (floats
-    # and vectors) give the same forces, the wheelsets' Tx r the torque
-
+def test_curved_track_traction_kernel_and_plain_paths_agree():
+    # the curved-track kernel solves the spin too; against the two plain paths (floats and
+    # vectors), and the wheelsets' Tx r against the torque
     track = tk.SectionTrack(
         [
             tk.straight(50.0),
@@ -324,14 +323,17 @@ def test_curved_track_traction_runs_the_plain_paths_which_agree():
             tk.straight(50.0),
         ]
     )
-    wr = BogieWheelRail(
-        PSET, V, "johnson_vermeulen", track=track, traction=TractionTorque([1.5e4, -1.0e4])
-    )
-    assert not wr.fast
+    torque = TractionTorque([1.5e4, -1.0e4])
+    wr = BogieWheelRail(PSET, V, "johnson_vermeulen", track=track, fast=False, traction=torque)
+    fast = BogieWheelRail(PSET, V, "johnson_vermeulen", track=track, traction=torque)
+    assert fast.fast
     s = 200.0  # in the curve
     Q = wr.generalized_forces(0.004, 0.002, 0.0, 0.0, s)
     ev = wr.evaluate_python(0.004, 0.002, 0.0, 0.0, s)
     assert (ev.Qy, ev.Qpsi) == pytest.approx(Q, rel=1e-9)  # the two algebras, one solve each
+    # the kernel: the same solve (1e-9 as on straight track)
+    assert fast.generalized_forces(0.004, 0.002, 0.0, 0.0, s) == pytest.approx(Q, rel=1e-9)
+    assert fast.kernel_spin_offsets == pytest.approx(wr.spin_offsets, rel=1e-9)
     for i, T in ((0, 1.5e4), (2, -1.0e4)):
         left, right = ev.wheels[i], ev.wheels[i + 1]
         moment = left.Tx * left.rolling_radius + right.Tx * right.rolling_radius
