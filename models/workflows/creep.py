@@ -55,7 +55,7 @@ SWEEP_MAX_CREEPAGE = 0.02
 #: creepages in the sweep (uniform from 0)
 SWEEP_POINTS = 201
 #: the files :func:`run_creep_sweep` writes (the figure only with ``figures=True``)
-SWEEP_FILES = ("creep_curves.csv", "creep_curves.json", "creep_curves.png")
+SWEEP_FILES = ("creep_curves.csv", "creep_curves.json", "creep_curves.png", "fastsim_patch.png")
 
 
 @dataclass(frozen=True)
@@ -397,7 +397,9 @@ def run_creep_sweep(
     """Write the creep curves of every law at ``contact``: ``creep_curves.csv`` (the columns of
     :func:`creep_curves_table`), ``creep_curves.json`` (the contact, Kalker's coefficients,
     each law's settings, the maximum of each curve and ``point``, the command's single
-    evaluation) and ``creep_curves.png``; returns the JSON content.
+    evaluation), ``creep_curves.png`` and ``fastsim_patch.png`` (FASTSIM's traction
+    distribution with its adhesion and slip areas at the contact's own creepages); returns the
+    JSON content.
 
     Raises
     ------
@@ -441,7 +443,8 @@ def run_creep_sweep(
         folder.write_text("creep_curves.csv", csv_text(header, table + 0.0))  # no "-0"
         folder.write_json("creep_curves.json", {**data, "versions": versions()})
         if figures:
-            from bogiesim.models.figures.creep import creep_curve_figure
+            from bogiesim.contact_user.fastsim import fastsim_traction
+            from bogiesim.models.figures.creep import creep_curve_figure, fastsim_patch_figure
 
             creep_curve_figure(
                 folder.save_figure,
@@ -450,5 +453,23 @@ def run_creep_sweep(
                 contact,
                 labels={law: _label(law, params[law]) for law in curves},
             )
+            C11, C22, C23, C33 = contact.coefficients()
+            patch = fastsim_traction(
+                contact.xi,
+                contact.eta,
+                contact.phi,
+                contact.N,
+                contact.a,
+                contact.b,
+                contact.G,
+                C11,
+                C22,
+                C23,
+                C33,
+                contact.mu,
+                contact.v,
+                creep_laws.get("fastsim").params((params_by_law or {}).get("fastsim")),
+            )
+            fastsim_patch_figure(folder.save_figure, "fastsim_patch.png", patch, contact)
         folder.finish()
     return data

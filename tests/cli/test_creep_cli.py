@@ -176,6 +176,7 @@ def test_sweep_writes_csv_json_and_figure(capsys, tmp_path):
         assert f"{law} lateral Ty/(mu N) [-]" in header
     assert len(rows) == 1 + 201 and float(rows[-1][0]) == pytest.approx(0.01)
     assert (out / "creep_curves.png").stat().st_size > 10_000
+    assert (out / "fastsim_patch.png").stat().st_size > 10_000  # FASTSIM's patch at the point
     saved = json.loads((out / "creep_curves.json").read_text())
     assert saved["point"]["law"] == "johnson_vermeulen"
     manifest = json.loads((out / "manifest.json").read_text())

@@ -146,7 +146,13 @@ def test_sweep_writes_the_files(tmp_path):
         wf.PAPER_CONTACT, out, creepages=s, point={"Tx": 1.0}, notes=["a note"]
     )
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["creep_curves.csv", "creep_curves.json", "creep_curves.png", "manifest.json"]
+    assert names == [
+        "creep_curves.csv",
+        "creep_curves.json",
+        "creep_curves.png",
+        "fastsim_patch.png",
+        "manifest.json",
+    ]
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["complete"] and set(manifest["files"]) == set(wf.SWEEP_FILES)
     rows = list(csv.reader((out / "creep_curves.csv").open()))
