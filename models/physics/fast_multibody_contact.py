@@ -28,6 +28,11 @@ model's force function) then run the plain Python path, which raises the documen
 (or returns the same non-finite numbers). Tests check both paths agree to 1e-10 relative over a
 grid of states (``tests/unit/models/test_fast_multibody_contact.py``).
 
+Traction (models/physics/traction.py): with ``P[P_TORQUE_ON]`` the spin offset that balances
+``P[P_TORQUE]`` is solved first (:func:`_spin_offset`, by
+:mod:`bogiesim.models.physics.fast_traction`; the damped normal forces follow the trial spin
+through the penetration rate), a torque beyond the adhesion limit is a status.
+
 Parameter vector ``P`` (:func:`parameters`): see the ``P_*`` indices below.
 """
 
@@ -46,6 +51,7 @@ from bogiesim.contact_user.fast_geometry import (
     jit,
 )
 from bogiesim.contact_user.geometry import MAX_ABS_YAW
+from bogiesim.models.physics import fast_traction as ft
 from bogiesim.models.physics.fast_wheel_rail import patch_forces
 
 __all__ = [
@@ -106,8 +112,15 @@ NO_TRACK = np.zeros(N_TRACK)
     P_LAW,
     P_SPIN_MOMENTUM,
     P_MAX_ABS_YAW,
-) = range(19)
-N_PARAMETERS = 19  # then the creep law's parameters (the rest of P)
+    P_N_LAW,
+    P_TORQUE_ON,
+    P_TORQUE,
+    P_SPIN_WARM,
+) = range(23)
+#: then the creep law's parameters (``P[P_N_LAW]`` of them); ``P_TORQUE_ON`` 1: a traction
+#: torque ``P_TORQUE`` [N m] on the axle, the spin from the pitch balance (models/physics/
+#: traction.py) with its last spin offset in ``P_SPIN_WARM`` (written by the kernel; NaN: none)
+N_PARAMETERS = 23
 
 
 def parameters(forces) -> np.ndarray:
@@ -117,6 +130,10 @@ def parameters(forces) -> np.ndarray:
     law = np.asarray(forces.law_params, dtype=float)
     P = np.empty(N_PARAMETERS + law.size)
     P[N_PARAMETERS:] = law
+    P[P_N_LAW] = law.size
+    P[P_TORQUE_ON] = 0.0
+    P[P_TORQUE] = 0.0
+    P[P_SPIN_WARM] = math.nan
     P[P_SPEED] = forces.speed
     P[P_SPIN] = forces.spin
     P[P_R0] = forces.r0
@@ -134,6 +151,72 @@ def parameters(forces) -> np.ndarray:
     P[P_SPIN_MOMENTUM] = forces.spin_momentum
     P[P_MAX_ABS_YAW] = MAX_ABS_YAW
     return P
+
+
+@jit(
+    "Tuple((float64, int64))(float64[:, ::1], float64[::1], float64[::1], float64, float64, "
+    "float64, float64, float64, float64, float64, float64, float64, float64, float64, float64, "
+    "float64, float64)"
+)
+def _spin_offset(
+    geo, P, LP, y, cz_, vcx, vcy, vcz, wx, wy, wz, ex, ey, ez, rail_dy, rail_dz, rail_droll
+):
+    """``(dOmega [rad/s], status)`` of the wheelset: the patch rows of
+    :mod:`bogiesim.models.physics.fast_traction` from the two wheels' geometry ``geo`` (the
+    twin of the torque branch of ``WheelsetRailForces.generalized_forces_python``): the damped
+    Hertz normal force sees the spin offset through the penetration rate. ``w``, ``e``: the
+    angular velocity at the nominal spin and the axle, both in the rails' frame."""
+    v = P[P_SPEED]
+    l = P[P_HALF_GAUGE]
+    rows = np.empty((2, ft.N_ROW))
+    for k in range(2):
+        side = geo[k, 0]
+        ny = geo[k, 2]
+        nz = geo[k, 3]
+        delta = geo[k, 4]
+        rx_ = geo[k, 1]
+        ry_ = side * l - y
+        rz_ = -cz_
+        sxv = vcx + wy * rz_ - wz * ry_
+        syv = vcy + wz * rx_ - wx * rz_
+        szv = vcz + wx * ry_ - wy * rx_
+        qx = ey * rz_ - ez * ry_
+        qy = ez * rx_ - ex * rz_
+        qz = ex * ry_ - ey * rx_
+        rows[k, ft.R_G1] = sxv / v
+        rows[k, ft.R_G2] = (syv * nz - szv * ny) / v
+        rows[k, ft.R_G6] = (wy * ny + wz * nz) / v
+        rows[k, ft.R_D1] = qx / v
+        rows[k, ft.R_D2] = (qy * nz - qz * ny) / v
+        rows[k, ft.R_D6] = (ey * ny + ez * nz) / v
+        if delta > 0.0:  # N = cH delta^1.5 + dN delta_rate, the rate linear in dOmega
+            rows[k, ft.R_NS] = P[P_STIFFNESS] * delta * math.sqrt(delta)
+            rows[k, ft.R_DN] = P[P_DAMPING]
+        else:
+            rows[k, ft.R_NS] = 0.0
+            rows[k, ft.R_DN] = 0.0
+        rows[k, ft.R_RATE0] = -((syv - rail_dy) * ny + (szv - rail_dz - side * l * rail_droll) * nz)
+        rows[k, ft.R_DRATE] = -(qy * ny + qz * nz)
+        rows[k, ft.R_CA] = P[P_CA]
+        rows[k, ft.R_CB] = P[P_CB]
+        rows[k, ft.R_QN] = qy * ny + qz * nz
+        rows[k, ft.R_C11] = P[P_C11]
+        rows[k, ft.R_C22] = P[P_C22]
+        rows[k, ft.R_C23] = P[P_C23]
+        rows[k, ft.R_C33] = P[P_C33]
+    return ft.solve_spin_kernel(
+        P[P_TORQUE],
+        P[P_SPIN_WARM],
+        P[P_SPIN],
+        rows,
+        2,
+        int(P[P_LAW]),
+        P[P_G],
+        P[P_FRICTION],
+        v,
+        LP,
+        0.0,
+    )
 
 
 @jit(
@@ -193,7 +276,7 @@ def wheelset_track_forces_kernel(x, y, z, rx, ry, rz, dx, dy, dz, drx, dry, drz,
     dN = P[P_DAMPING]
     friction = P[P_FRICTION]
     law = int(P[P_LAW])
-    LP = P[N_PARAMETERS:]
+    LP = P[N_PARAMETERS : N_PARAMETERS + int(P[P_N_LAW])]
     h = P[P_SPIN_MOMENTUM]
     Omega = T[T_OMEGA]
     rail_y = T[T_LATERAL]
@@ -257,12 +340,8 @@ def wheelset_track_forces_kernel(x, y, z, rx, ry, rz, dx, dy, dz, drx, dry, drz,
     cpsf = cp * sf
     spcf = sp * cf
     spsf = sp * sf
-    Fx = 0.0
-    Fy = 0.0
-    Fz = 0.0
-    Mx = 0.0
-    My = 0.0
-    Mz_ = 0.0
+    # the two wheels' contact geometry: side, px, ny, nz, penetration
+    geo = np.empty((2, 5))
     for k in range(2):
         if k == 0:  # left wheel, rail at y = +l
             side = 1.0
@@ -287,9 +366,51 @@ def wheelset_track_forces_kernel(x, y, z, rx, ry, rz, dx, dy, dz, drx, dry, drz,
         lat = sp * c + t * cc + side * cpsf * s
         ver = cf * s - side * t * sf
         hyp = math.sqrt(lat * lat + ver * ver)
-        ny = -side * lat / hyp
-        nz = ver / hyp
-        normal_gap = (z - z_req) * nz
+        geo[k, 0] = side
+        geo[k, 1] = px
+        geo[k, 2] = -side * lat / hyp
+        geo[k, 3] = ver / hyp
+        geo[k, 4] = -(z - z_req) * (ver / hyp)
+    if P[P_TORQUE_ON] > 0.0:  # the spin from the pitch balance (models/physics/traction.py)
+        d_spin, st = _spin_offset(
+            geo,
+            P,
+            LP,
+            y,
+            cz_,
+            vcx,
+            vcy,
+            vcz,
+            wx,
+            wy,
+            wz,
+            ax,
+            ca_r * ay + sa_r * az,
+            ca_r * az - sa_r * ay,
+            rail_dy,
+            rail_dz,
+            rail_droll,
+        )
+        if st != OK:
+            return zero, st
+        P[P_SPIN_WARM] = d_spin
+        wx += d_spin * ax
+        wy += d_spin * (ca_r * ay + sa_r * az)
+        wz += d_spin * (ca_r * az - sa_r * ay)
+        wxd += d_spin * ax
+        wyd += d_spin * ay
+        wzd += d_spin * az
+    Fx = 0.0
+    Fy = 0.0
+    Fz = 0.0
+    Mx = 0.0
+    My = 0.0
+    Mz_ = 0.0
+    for k in range(2):
+        side = geo[k, 0]
+        px = geo[k, 1]
+        ny = geo[k, 2]
+        nz = geo[k, 3]
         # lever p - c from the centre to the contact point (on the rail line, z = 0)
         rx_ = px
         ry_ = side * l - y
@@ -298,7 +419,7 @@ def wheelset_track_forces_kernel(x, y, z, rx, ry, rz, dx, dy, dz, drx, dry, drz,
         sxv = vcx + wy * rz_ - wz * ry_
         syv = vcy + wz * rx_ - wx * rz_
         szv = vcz + wx * ry_ - wy * rx_
-        delta = -normal_gap
+        delta = geo[k, 4]
         # penetration rate relative to the rails' surface, which moves at (0, rail_dy,
         # rail_dz + side l rail_droll) in the rails' frame
         delta_rate = -((syv - rail_dy) * ny + (szv - rail_dz - side * l * rail_droll) * nz)

@@ -11,7 +11,10 @@ paths find the same spin offset to round-off. It never raises: no balance comes 
 
 Patch rows (:data:`N_ROW` floats each, from the kernel's patch slots): the creepages at the
 nominal spin ``g1, g2, g6``, their derivatives by the spin offset ``d1, d2, d6`` (eq. TR1's
-``dgamma``), the normal force, the Hertz semi-axes and Kalker's four coefficients.
+``dgamma``); the normal force ``N = N_s + d_N (rate_0 + dOmega rate')`` (the multibody model's
+damped Hertz contact sees the spin through the penetration rate; ``d_N = 0``: a fixed ``N_s``),
+the Hertz coefficients ``ca, cb`` (semi-axes ``ca N^(1/3)``, ``cb N^(1/3)``), the normal force's
+lever ``n . (e x r)`` about the axle and Kalker's four coefficients.
 """
 
 from __future__ import annotations
@@ -28,8 +31,26 @@ __all__ = ["ERR_ADHESION", "N_ROW", "solve_spin_kernel", "brent_root", "axle_mom
 #: status: no balance of the torque up to 100 % slip (the adhesion limit)
 ERR_ADHESION = 14
 #: floats per patch row (module docstring)
-N_ROW = 13
-(R_G1, R_G2, R_G6, R_D1, R_D2, R_D6, R_N, R_A, R_B, R_C11, R_C22, R_C23, R_C33) = range(N_ROW)
+N_ROW = 17
+(
+    R_G1,
+    R_G2,
+    R_G6,
+    R_D1,
+    R_D2,
+    R_D6,
+    R_NS,
+    R_DN,
+    R_RATE0,
+    R_DRATE,
+    R_CA,
+    R_CB,
+    R_QN,
+    R_C11,
+    R_C22,
+    R_C23,
+    R_C33,
+) = range(N_ROW)
 
 #: the same constants as the plain path (traction.py)
 _MAX_CREEPAGE = 1.0
@@ -44,17 +65,23 @@ patch_forces = creep_laws.compiled_patch_forces()
     "float64, float64)"
 )
 def axle_moment(d, rows, n, law, G, friction, v, LP, normal_moment, torque):
-    """``torque + M(d)``: the residual of eq. TR1 at the spin offset ``d`` [rad/s]."""
+    """``torque + M(d)``: the residual of eq. TR1 at the spin offset ``d`` [rad/s]
+    (``normal_moment``: a constant part of ``M`` [N m])."""
     m = normal_moment
     for k in range(n):
+        N = rows[k, R_NS] + rows[k, R_DN] * (rows[k, R_RATE0] + d * rows[k, R_DRATE])
+        if not N > 0.0:  # a lifted wheel: no force
+            continue
+        s3 = N ** (1.0 / 3.0)
+        m += N * rows[k, R_QN]
         Tx, Ty, Mz = patch_forces(
             law,
             rows[k, R_G1] + d * rows[k, R_D1],
             rows[k, R_G2] + d * rows[k, R_D2],
             rows[k, R_G6] + d * rows[k, R_D6],
-            rows[k, R_N],
-            rows[k, R_A],
-            rows[k, R_B],
+            N,
+            rows[k, R_CA] * s3,
+            rows[k, R_CB] * s3,
             G,
             rows[k, R_C11],
             rows[k, R_C22],

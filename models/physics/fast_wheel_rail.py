@@ -275,7 +275,6 @@ def wheelset_spin_offset(
     wx = wx0 + spin * ex
     wy = wy0 + spin * ey
     wz = wz0 + spin * ez
-    nm = 0.0
     n = 0
     for k in range(n_patch):
         j = PATCHES + k * PATCH_SLOTS
@@ -293,23 +292,25 @@ def wheelset_spin_offset(
         qx = ey * rz - ez * ry
         qy = ez * rx - ex * rz
         qz = ex * ry - ey * rx
-        s3 = N ** (1.0 / 3.0)
         rows[n, ft.R_G1] = sx / v
         rows[n, ft.R_G2] = (sy * nz - sz * ny) / v
         rows[n, ft.R_G6] = (wy * ny + wz * nz) / v
         rows[n, ft.R_D1] = qx / v
         rows[n, ft.R_D2] = (qy * nz - qz * ny) / v
         rows[n, ft.R_D6] = (ey * ny + ez * nz) / v
-        rows[n, ft.R_N] = N
-        rows[n, ft.R_A] = out[j + S_CA] * s3
-        rows[n, ft.R_B] = out[j + S_CB] * s3
+        rows[n, ft.R_NS] = N
+        rows[n, ft.R_DN] = 0.0  # the table's or cone's normal force: fixed
+        rows[n, ft.R_RATE0] = 0.0
+        rows[n, ft.R_DRATE] = 0.0
+        rows[n, ft.R_CA] = out[j + S_CA]
+        rows[n, ft.R_CB] = out[j + S_CB]
+        rows[n, ft.R_QN] = qy * ny + qz * nz
         rows[n, ft.R_C11] = out[j + S_C11]
         rows[n, ft.R_C22] = out[j + S_C22]
         rows[n, ft.R_C23] = out[j + S_C23]
         rows[n, ft.R_C33] = out[j + S_C33]
-        nm += N * (qy * ny + qz * nz)
         n += 1
-    return ft.solve_spin_kernel(torque, guess, spin, rows, n, law, G, friction, v, LP, nm)
+    return ft.solve_spin_kernel(torque, guess, spin, rows, n, law, G, friction, v, LP, 0.0)
 
 
 ROW = PATCHES + MAX_PATCHES * PATCH_SLOTS  # a table contact's interpolated row

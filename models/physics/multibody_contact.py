@@ -167,23 +167,41 @@ class WheelsetRailForces:
             self._kernel = _fast.wheelset_forces_kernel
             self._track_kernel = _fast.wheelset_track_forces_kernel
             self._kernel_parameters = _fast.parameters(self)
+            self._slots = (_fast.P_TORQUE_ON, _fast.P_TORQUE, _fast.P_SPIN_WARM)
+
+    def reset_spin(self) -> None:
+        """Forget the traction spin's warm start (plain path and kernel): a run's cold start."""
+        self.spin_offset = 0.0
+        if self.fast:
+            self._kernel_parameters[self._slots[2]] = math.nan
+
+    @property
+    def kernel_spin_offset(self) -> float:
+        """The kernel's last spin offset [rad/s] (NaN before a call with a torque, or without
+        the kernel)."""
+        return float(self._kernel_parameters[self._slots[2]]) if self.fast else math.nan
 
     # -- the hot path ---------------------------------------------------------------------------
-    def fast_forces(self, q, q_t, track=None):
+    def fast_forces(self, q, q_t, track=None, torque=None):
         """The kernel's generalized forces (a tuple of 6 floats), or None.
 
         None: ``fast`` is off, or the kernel reported a status (a non-finite state, a contact
-        failure or a non-finite force); the caller then runs :meth:`generalized_forces_python`,
-        which raises or returns as documented there. A tuple is always finite. ``track``: the
-        track under the wheelset (module docstring), a float64 array of 7.
+        failure, a torque beyond the adhesion limit or a non-finite force); the caller then runs
+        :meth:`generalized_forces_python`, which raises or returns as documented there. A tuple
+        is always finite. ``track``: the track under the wheelset (module docstring), a float64
+        array of 7; ``torque``: as :meth:`generalized_forces_python`.
         """
         if self.fast:
-            if track is None:
-                Q, status = self._kernel(*q, *q_t, self._kernel_parameters)
+            P = self._kernel_parameters
+            if torque is None:
+                P[self._slots[0]] = 0.0
             else:
-                Q, status = self._track_kernel(
-                    *q, *q_t, self._kernel_parameters, np.asarray(track, dtype=float)
-                )
+                P[self._slots[0]] = 1.0
+                P[self._slots[1]] = torque
+            if track is None:
+                Q, status = self._kernel(*q, *q_t, P)
+            else:
+                Q, status = self._track_kernel(*q, *q_t, P, np.asarray(track, dtype=float))
             if status == 0:
                 self.evaluations += 1
                 return Q
@@ -197,8 +215,8 @@ class WheelsetRailForces:
         failure of the kernel is handed to :meth:`generalized_forces_python`, the plain path,
         whose parameters, results and exceptions these are.
         """
-        if not details and torque is None:  # (the kernel has no spin unknown)
-            Q = self.fast_forces(q, q_t, track)
+        if not details:
+            Q = self.fast_forces(q, q_t, track, torque)
             if Q is not None:
                 return list(Q)
         return self.generalized_forces_python(q, q_t, details, track, torque)

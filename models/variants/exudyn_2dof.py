@@ -432,7 +432,7 @@ class ExudynBogie2DOF(ExudynRun):
     def _new_wheel_rail(self):
         """The wheel-rail force object (fast kernel if ``fast`` and numba is installed)."""
         track = self.track if self.curved else None
-        # with traction the plain force path runs (BogieWheelRail: no spin unknown in the kernel)
+        # with traction the kernels solve each wheelset's spin too (models/physics/traction.py)
         wr = BogieWheelRail(
             self.pset,
             self.speed,

@@ -43,13 +43,12 @@ class UserFunctionAdapters:
                 self._record_failure(STATUS_CONTACT, str(exc))
                 raise
         # the compiled kernel (bogiesim.models.physics.fast_multibody_contact): its forces are finite and its state
-        # was finite; on any status (or without it) the plain path with the checks below; with
-        # a traction torque the plain path (the kernel has no spin unknown)
+        # was finite; on any status (or without it) the plain path with the checks below
         torque = None if self.traction is None else self.traction.at(t)[i]
-        if torque is not None:
-            Q = None
-        else:
+        if torque is None:
             Q = forces.fast_forces(q, q_t) if track is None else forces.fast_forces(q, q_t, track)
+        else:
+            Q = forces.fast_forces(q, q_t, track, torque)
         if Q is None:
             self._check_finite(list(q) + list(q_t), "state")
             try:

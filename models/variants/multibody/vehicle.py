@@ -404,7 +404,7 @@ class MultibodyVehicle(
             self._new_bogie_wheel_rail(p, b) for b, p in enumerate(self._rigid_psets)
         ]
         for forces in self._ws_forces:
-            forces.spin_offset = 0.0  # the traction spins' warm start too
+            forces.reset_spin()  # the traction spins' warm start too
         self.set_initial_values(initial, rear_initial)
         settings = self.simulation_settings(end_time, sample_period)
         self._start_run(

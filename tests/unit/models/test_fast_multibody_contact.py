@@ -331,3 +331,34 @@ def test_a_run_with_non_finite_forces_stops_with_the_nonfinite_status(monkeypatc
     assert run.message == "wheel-rail forces became NaN or infinite"
     assert run.stop_time is not None and run.stop_time < 0.5
     assert len(run.t) > 1 and np.all(np.isfinite(run.y))
+
+
+# -- traction torques (models/physics/traction.py, fast_traction.py) ------------------------------
+
+
+@pytest.mark.parametrize("law", ["johnson_vermeulen", "polach"])
+@pytest.mark.parametrize("damping", [0.0, 1e5])
+def test_kernel_with_a_torque_equals_the_plain_path(law, damping):
+    fast = _forces(law, damping, I_SPIN, True)
+    plain = _forces(law, damping, I_SPIN, False)
+    solved = 0
+    for k, (q, q_t) in enumerate(grid(60, seed=5)):
+        torque = (-1.0) ** k * 1.5e4
+        try:
+            ref = plain.generalized_forces(q, q_t, torque=torque)
+        except ContactSolverError:  # off the tread, or the adhesion limit (a lifted wheel)
+            assert fast.fast_forces(q, q_t, torque=torque) is None  # the kernel's status
+            continue
+        Q = fast.fast_forces(q, q_t, torque=torque)
+        assert Q is not None, (q, q_t)
+        # 1e-9: both solve the pitch balance to 1e-14 of the spin with the same Brent's method,
+        # from different warm starts (the straight-track kernels' bound, test_traction.py)
+        np.testing.assert_allclose(Q, ref, rtol=1e-9, atol=1e-5)
+        assert fast.kernel_spin_offset == pytest.approx(plain.spin_offset, rel=1e-9, abs=1e-12)
+        solved += 1
+    assert solved > 30
+    # without a torque the kernel is the prescribed spin's again
+    q, q_t = grid()[-10]
+    np.testing.assert_allclose(
+        fast.fast_forces(q, q_t), plain.generalized_forces(q, q_t), rtol=RTOL, atol=ATOL
+    )
