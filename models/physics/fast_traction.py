@@ -157,10 +157,10 @@ def brent_root(xa, xb, fa, fb, xtol, rows, n, law, G, friction, v, LP, nm, torqu
 
 
 @jit(
-    "UniTuple(float64, 2)(float64, float64, float64, float64, float64, float64[:, ::1], int64, "
+    "UniTuple(float64, 2)(float64, float64, float64, float64, float64[:, ::1], int64, "
     "int64, float64, float64, float64, float64[::1], float64, float64)"
 )
-def _golden_minimum(sgn, lo, hi, tol, dummy, rows, n, law, G, friction, v, LP, nm, torque):
+def _golden_minimum(sgn, lo, hi, tol, rows, n, law, G, friction, v, LP, nm, torque):
     """``(x, f(x))``: the smallest value of ``f(x) = sgn R(sgn x)`` on ``[lo, hi]`` by the
     golden section (traction.py's ``_golden_minimum``; Kiefer 1953), stopping early at a value
     <= 0 (a balance)."""
@@ -236,7 +236,7 @@ def solve_spin_kernel(torque, guess, spin, rows, n, law, G, friction, v, LP, nm)
             )
         if prev >= 0.0 and r_b * sgn > r_a * sgn + rtol_moment:
             d_peak, r_peak = _golden_minimum(
-                sgn, prev, b, 1e-10 * b, 0.0, rows, n, law, G, friction, v, LP, nm, torque
+                sgn, prev, b, 1e-10 * b, rows, n, law, G, friction, v, LP, nm, torque
             )
             if r_peak <= 0.0:
                 r_prev = axle_moment(prev * sgn, rows, n, law, G, friction, v, LP, nm, torque)

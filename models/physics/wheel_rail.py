@@ -373,8 +373,8 @@ class BogieWheelRail:
             raise ValueError(
                 f"traction: {traction.n_wheelsets} torques for {len(self.wheelset_x)} wheelsets"
             )
-        #: the last spin offsets dOmega [rad/s] per wheelset (the warm start; zeros without
-        #: traction)
+        #: the plain paths' last spin offsets dOmega [rad/s] per wheelset (their warm start;
+        #: zeros without traction; the ``_warm`` reset below resets them too)
         self.spin_offsets = [0.0] * len(self.wheelset_x)
         self.fast = numba_available() if fast is None else bool(fast)
         if self.fast:
