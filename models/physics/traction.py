@@ -42,6 +42,7 @@ at the drawbar; the vehicle's longitudinal motion is not modelled).
 
 from __future__ import annotations
 
+import bisect
 import math
 from typing import Callable
 
@@ -104,16 +105,25 @@ class TractionTorque:
                 raise ValueError("time and factor must be lists of the same length")
             if np.any(np.diff(self.time) <= 0.0):
                 raise ValueError("times must increase")
+            self._rows = (tuple(self.time.tolist()), tuple(self.factor.tolist()))
 
     @property
     def n_wheelsets(self) -> int:
         return len(self.torque)
 
     def scale(self, t: float) -> float:
-        """The factor [-] at time ``t`` [s] (1 for a constant torque)."""
+        """The factor [-] at time ``t`` [s] (1 for a constant torque): linear between the rows,
+        held outside them (as ``numpy.interp``, on floats: it runs at every force call)."""
         if self.time is None:
             return 1.0
-        return float(np.interp(t, self.time, self.factor))
+        times, factors = self._rows
+        k = bisect.bisect_right(times, t)
+        if k == 0:
+            return factors[0]
+        if k == len(times):
+            return factors[-1]
+        t0, t1 = times[k - 1], times[k]
+        return factors[k - 1] + (factors[k] - factors[k - 1]) * (t - t0) / (t1 - t0)
 
     def at(self, t: float) -> tuple[float, ...]:
         """The torques [N m] on the wheelsets at time ``t`` [s]."""

@@ -390,6 +390,8 @@ class BogieWheelRail:
             self._torque_slots = _fast.torque_slots(self._kernel_parameters)
             if traction is not None:  # a constant torque stays in P (the fused kernels read it)
                 self._kernel_parameters[self._torque_slots] = traction.at(0.0)
+            #: a torque table: the kernel's torques are written at every call's time
+            self._torque_table = traction is not None and traction.time is not None
             self._kernel_scratch = _fast.new_scratch()
             self._kernel_no_details = _fast.NO_DETAILS
             self._kernel_details = _fast.new_details(len(self.wheelset_x))
@@ -479,7 +481,7 @@ class BogieWheelRail:
         ignored); ``t`` [s]: the time of the ``traction`` torque table (else ignored).
         """
         if self.fast:
-            if self.traction is not None:
+            if self._torque_table:
                 self._kernel_parameters[self._torque_slots] = self.traction.at(t)
             Qy, Qpsi, status = self._kernel(
                 y,
@@ -818,7 +820,7 @@ class BogieWheelRail:
         """
         if self.fast:
             d = self._kernel_details
-            if self.traction is not None:
+            if self._torque_table:
                 self._kernel_parameters[self._torque_slots] = self.traction.at(t)
             Qy, Qpsi, status = self._kernel(
                 y,
